@@ -1,0 +1,1 @@
+//! Float reference and accuracy tooling for fixel.

@@ -1,0 +1,237 @@
+//! Meshes made at run time, in fixed-capacity `heapless` tables: a cube, a
+//! plane grid and a UV sphere. Going over capacity is an [`Error::Capacity`],
+//! never a panic or an allocation.
+
+use crate::{Error, Mesh, fmath};
+use heapless::Vec;
+
+/// Owned vertex and index tables with room for `V` vertices and `T` triangles.
+///
+/// ```
+/// use fixel::MeshBuf;
+/// let sphere = MeshBuf::<561, 1024>::uv_sphere(32, 16).unwrap();
+/// let mesh = sphere.mesh().unwrap();
+/// assert_eq!((mesh.positions().len(), mesh.len()), (561, 1024));
+/// assert!(MeshBuf::<100, 100>::uv_sphere(32, 16).is_err());
+/// ```
+#[derive(Debug, Clone)]
+pub struct MeshBuf<const V: usize, const T: usize> {
+    /// Positions.
+    pub positions: Vec<[f32; 3], V>,
+    /// Texture coordinates, one per position.
+    pub uvs: Vec<[f32; 2], V>,
+    /// Triangles.
+    pub triangles: Vec<[u16; 3], T>,
+}
+
+impl<const V: usize, const T: usize> Default for MeshBuf<V, T> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const V: usize, const T: usize> MeshBuf<V, T> {
+    /// Empty tables.
+    pub const fn new() -> Self {
+        MeshBuf {
+            positions: Vec::new(),
+            uvs: Vec::new(),
+            triangles: Vec::new(),
+        }
+    }
+
+    /// The tables as a validated [`Mesh`] with uvs.
+    pub fn mesh(&self) -> Result<Mesh<'_>, Error> {
+        Mesh::new(&self.positions, &self.triangles)?.with_uvs(&self.uvs)
+    }
+
+    fn reserve(&self, vertices: usize, triangles: usize) -> Result<(), Error> {
+        if self.positions.len() + vertices > V {
+            return Err(Error::Capacity {
+                what: "vertex table",
+                needed: self.positions.len() + vertices,
+                capacity: V,
+            });
+        }
+        if self.triangles.len() + triangles > T {
+            return Err(Error::Capacity {
+                what: "index table",
+                needed: self.triangles.len() + triangles,
+                capacity: T,
+            });
+        }
+        if self.positions.len() + vertices > 1 << 16 {
+            return Err(Error::TooManyVertices(self.positions.len() + vertices));
+        }
+        Ok(())
+    }
+
+    /// Adds a vertex; returns its index.
+    pub fn push_vertex(&mut self, position: [f32; 3], uv: [f32; 2]) -> Result<u16, Error> {
+        self.reserve(1, 0)?;
+        let i = self.positions.len() as u16;
+        // reserve() checked the room, so neither push can fail.
+        let _ = self.positions.push(position);
+        let _ = self.uvs.push(uv);
+        Ok(i)
+    }
+
+    /// Adds a triangle of vertices already pushed.
+    pub fn push_triangle(&mut self, t: [u16; 3]) -> Result<(), Error> {
+        self.reserve(0, 1)?;
+        if let Some(&index) = t.iter().find(|&&i| usize::from(i) >= self.positions.len()) {
+            return Err(Error::IndexOutOfRange {
+                triangle: self.triangles.len(),
+                index,
+                vertices: self.positions.len(),
+            });
+        }
+        let _ = self.triangles.push(t);
+        Ok(())
+    }
+
+    /// A grid of `(nx + 1) x (nz + 1)` vertices over x, z in `[x0, x1] x [z0, z1]`
+    /// at height `y`, uv `(i * u_scale / nx, j * v_scale / nz)`, two triangles
+    /// per cell `(a, c, b)` and `(b, c, d)` with `a = j (nx + 1) + i`: facing +y
+    /// (counter-clockwise seen from above). `sphere_floor`'s floor is
+    /// `grid(8, 8, [-20.0, -20.0], [20.0, 20.0], 0.0, [8.0, 8.0])`.
+    pub fn grid(
+        nx: u16,
+        nz: u16,
+        min: [f32; 2],
+        max: [f32; 2],
+        y: f32,
+        uv_scale: [f32; 2],
+    ) -> Result<Self, Error> {
+        let mut m = Self::new();
+        m.add_grid(nx, nz, min, max, y, uv_scale)?;
+        Ok(m)
+    }
+
+    /// Appends a grid (see [`MeshBuf::grid`]).
+    pub fn add_grid(
+        &mut self,
+        nx: u16,
+        nz: u16,
+        min: [f32; 2],
+        max: [f32; 2],
+        y: f32,
+        uv_scale: [f32; 2],
+    ) -> Result<(), Error> {
+        if nx == 0 || nz == 0 {
+            return Err(Error::BadParameter("a grid needs at least one cell each way"));
+        }
+        let (cx, cz) = (usize::from(nx), usize::from(nz));
+        self.reserve((cx + 1) * (cz + 1), 2 * cx * cz)?;
+        let base = self.positions.len() as u16;
+        for j in 0..=nz {
+            for i in 0..=nx {
+                let x = min[0] + (max[0] - min[0]) * f32::from(i) / f32::from(nx);
+                let z = min[1] + (max[1] - min[1]) * f32::from(j) / f32::from(nz);
+                let uv = [
+                    uv_scale[0] * f32::from(i) / f32::from(nx),
+                    uv_scale[1] * f32::from(j) / f32::from(nz),
+                ];
+                self.push_vertex([x, y, z], uv)?;
+            }
+        }
+        let row = nx + 1;
+        for j in 0..nz {
+            for i in 0..nx {
+                let a = base + j * row + i;
+                let (b, c) = (a + 1, a + row);
+                self.push_triangle([a, c, b])?;
+                self.push_triangle([b, c, c + 1])?;
+            }
+        }
+        Ok(())
+    }
+
+    /// A UV sphere of radius 1 with `seg_u` segments around and `seg_v` from
+    /// pole to pole: `(seg_u + 1) x (seg_v + 1)` vertices, the seam and pole
+    /// vertices duplicated so each has its own uv. Vertex `(i, j)` sits at
+    /// `phi = pi j / seg_v`, `theta = 2 pi i / seg_u`, position
+    /// `(sin phi cos theta, cos phi, sin phi sin theta)`, uv `(i / seg_u, j / seg_v)`
+    /// (the sphere map of notes 11.2); triangles `(a, c, b)`, `(b, c, d)`
+    /// counter-clockwise from outside; those at the poles have zero area.
+    pub fn uv_sphere(seg_u: u16, seg_v: u16) -> Result<Self, Error> {
+        let mut m = Self::new();
+        m.add_uv_sphere(seg_u, seg_v, [1.0, 1.0])?;
+        Ok(m)
+    }
+
+    /// Appends a UV sphere (see [`MeshBuf::uv_sphere`]) with uv scaled by
+    /// `uv_scale` (`sphere_floor` uses `[4.0, 2.0]`).
+    pub fn add_uv_sphere(&mut self, seg_u: u16, seg_v: u16, uv_scale: [f32; 2]) -> Result<(), Error> {
+        if seg_u < 3 || seg_v < 2 {
+            return Err(Error::BadParameter("a UV sphere needs seg_u >= 3 and seg_v >= 2"));
+        }
+        let (su, sv) = (usize::from(seg_u), usize::from(seg_v));
+        self.reserve((su + 1) * (sv + 1), 2 * su * sv)?;
+        let base = self.positions.len() as u16;
+        let pi = core::f32::consts::PI;
+        for j in 0..=seg_v {
+            let phi = pi * f32::from(j) / f32::from(seg_v);
+            let (sp, cp) = fmath::sin_cos(phi);
+            for i in 0..=seg_u {
+                let theta = 2.0 * pi * f32::from(i) / f32::from(seg_u);
+                let (st, ct) = fmath::sin_cos(theta);
+                let uv = [
+                    uv_scale[0] * f32::from(i) / f32::from(seg_u),
+                    uv_scale[1] * f32::from(j) / f32::from(seg_v),
+                ];
+                self.push_vertex([sp * ct, cp, sp * st], uv)?;
+            }
+        }
+        let row = seg_u + 1;
+        for j in 0..seg_v {
+            for i in 0..seg_u {
+                let a = base + j * row + i;
+                let (b, c) = (a + 1, a + row);
+                self.push_triangle([a, c, b])?;
+                self.push_triangle([b, c, c + 1])?;
+            }
+        }
+        Ok(())
+    }
+
+    /// An axis-aligned cube from -1 to 1: 24 vertices (4 per face, each face
+    /// with the whole texture, (0, 0) at its top-left seen from outside) and
+    /// 12 triangles, counter-clockwise from outside.
+    pub fn cube() -> Result<Self, Error> {
+        let mut m = Self::new();
+        m.add_cube()?;
+        Ok(m)
+    }
+
+    /// Appends a cube (see [`MeshBuf::cube`]).
+    pub fn add_cube(&mut self) -> Result<(), Error> {
+        self.reserve(24, 12)?;
+        // Per face: outward normal n, right r and up u as seen from outside.
+        const FACES: [([f32; 3], [f32; 3], [f32; 3]); 6] = [
+            ([0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
+            ([0.0, 0.0, -1.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
+            ([1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]),
+            ([-1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]),
+            ([0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]),
+            ([0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]),
+        ];
+        for (n, r, u) in FACES {
+            let corner = |sr: f32, su: f32| {
+                [
+                    n[0] + sr * r[0] + su * u[0],
+                    n[1] + sr * r[1] + su * u[1],
+                    n[2] + sr * r[2] + su * u[2],
+                ]
+            };
+            // top-left, bottom-left, bottom-right, top-right
+            let tl = self.push_vertex(corner(-1.0, 1.0), [0.0, 0.0])?;
+            let bl = self.push_vertex(corner(-1.0, -1.0), [0.0, 1.0])?;
+            let br = self.push_vertex(corner(1.0, -1.0), [1.0, 1.0])?;
+            let tr = self.push_vertex(corner(1.0, 1.0), [1.0, 0.0])?;
+            self.push_triangle([tl, bl, br])?;
+            self.push_triangle([tl, br, tr])?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,113 @@
+//! The shading hook: how a material tells the rasterizer what to interpolate
+//! and turns interpolated values into a colour.
+//!
+//! A shader declares `N` *varyings*: `i32` values in formats of its own
+//! choosing (a texel address in 16.16, a colour channel in 8.16, a point in
+//! object space...). The rasterizer interpolates exactly those `N` values,
+//! perspective-correct or affine as the draw call asks, and nothing else:
+//! a flat colour (`N = 0`) costs no interpolation at all.
+
+use crate::Corner;
+use embedded_graphics_core::pixelcolor::{PixelColor, Rgb888};
+
+/// A material as the rasterizer sees it.
+///
+/// * [`Shader::triangle`] runs once per triangle with its three corners and
+///   gives each corner's varyings. It may reduce values by a common offset
+///   (a texture's repeat period, say) so that large coordinates keep their
+///   precision; differences between corners are taken in `i64`, and the
+///   varyings of every pixel lie between those of the corners (within
+///   rounding).
+/// * [`Shader::shade`] runs once per covered pixel.
+///
+/// ```
+/// use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
+/// use fixel::{Corner, Shader};
+///
+/// /// Red with the vertex colour's green channel.
+/// struct Greenish;
+/// impl Shader<1> for Greenish {
+///     type Color = Rgb565;
+///     fn triangle(&self, c: &[Corner; 3]) -> [[i32; 1]; 3] {
+///         c.map(|c| [i32::from(c.color[1]) << 16])
+///     }
+///     fn shade(&self, v: &[i32; 1]) -> Rgb565 {
+///         Rgb565::new(31, (v[0] >> 18).clamp(0, 63) as u8, 0)
+///     }
+/// }
+/// ```
+pub trait Shader<const N: usize> {
+    /// The colour written to the target.
+    type Color: PixelColor;
+
+    /// The varyings of the triangle's three corners.
+    fn triangle(&self, corners: &[Corner; 3]) -> [[i32; N]; 3];
+
+    /// The colour of a covered pixel whose interpolated varyings are `v`.
+    fn shade(&self, v: &[i32; N]) -> Self::Color;
+}
+
+/// One colour everywhere: no varyings, nothing interpolated.
+///
+/// ```
+/// use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
+/// let red = fixel::Flat(Rgb565::RED);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Flat<C>(pub C);
+
+impl<C: PixelColor> Shader<0> for Flat<C> {
+    type Color = C;
+    #[inline]
+    fn triangle(&self, _: &[Corner; 3]) -> [[i32; 0]; 3] {
+        [[]; 3]
+    }
+    #[inline(always)]
+    fn shade(&self, _: &[i32; 0]) -> C {
+        self.0
+    }
+}
+
+/// Fixed-point format of a colour channel varying: 8.16 (value * 65536).
+pub const CHANNEL_FRAC_BITS: u32 = 16;
+
+/// The per-vertex colour or irradiance, interpolated across the triangle
+/// (notes 11.3) and written in the target's colour type.
+///
+/// ```
+/// use embedded_graphics_core::pixelcolor::Rgb565;
+/// let shader = fixel::VertexColor::<Rgb565>::new();
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct VertexColor<C>(core::marker::PhantomData<C>);
+
+impl<C> VertexColor<C> {
+    /// The shader.
+    pub const fn new() -> Self {
+        VertexColor(core::marker::PhantomData)
+    }
+}
+
+/// Channel varyings (8.16) of a corner's colour.
+#[inline]
+pub fn color_varyings(c: &Corner) -> [i32; 3] {
+    c.color.map(|v| i32::from(v) << CHANNEL_FRAC_BITS)
+}
+
+/// An 8-bit channel from an 8.16 varying, rounded and clamped.
+#[inline(always)]
+pub fn channel(v: i32) -> u8 {
+    ((v + (1 << (CHANNEL_FRAC_BITS - 1))) >> CHANNEL_FRAC_BITS).clamp(0, 255) as u8
+}
+
+impl<C: PixelColor + From<Rgb888>> Shader<3> for VertexColor<C> {
+    type Color = C;
+    #[inline]
+    fn triangle(&self, corners: &[Corner; 3]) -> [[i32; 3]; 3] {
+        corners.each_ref().map(color_varyings)
+    }
+    #[inline(always)]
+    fn shade(&self, v: &[i32; 3]) -> C {
+        C::from(Rgb888::new(channel(v[0]), channel(v[1]), channel(v[2])))
+    }
+}
