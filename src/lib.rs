@@ -7,6 +7,7 @@ pub mod builder;
 pub mod camera;
 mod error;
 pub mod fmath;
+pub mod material;
 pub mod mesh;
 pub mod shader;
 
