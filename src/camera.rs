@@ -108,8 +108,9 @@ impl Mat4 {
         }
         let f = normalize(sub(target, eye))
             .ok_or(crate::Error::BadParameter("look_at eye equals target"))?;
-        let s = normalize(cross(f, up))
-            .ok_or(crate::Error::BadParameter("look_at up is parallel to the view direction"))?;
+        let s = normalize(cross(f, up)).ok_or(crate::Error::BadParameter(
+            "look_at up is parallel to the view direction",
+        ))?;
         let u = cross(s, f);
         Ok(Mat4 {
             cols: [
@@ -130,10 +131,17 @@ impl Mat4 {
     /// assert!(Mat4::perspective(60.0, 4.0 / 3.0, 0.5, 100.0).is_ok());
     /// assert!(Mat4::perspective(60.0, 4.0 / 3.0, 0.0, 100.0).is_err());
     /// ```
-    pub fn perspective(fovy_deg: f32, aspect: f32, near: f32, far: f32) -> Result<Mat4, crate::Error> {
+    pub fn perspective(
+        fovy_deg: f32,
+        aspect: f32,
+        near: f32,
+        far: f32,
+    ) -> Result<Mat4, crate::Error> {
         let finite = [fovy_deg, aspect, near, far].iter().all(|v| v.is_finite());
         if !finite || !(fovy_deg > 0.0 && fovy_deg < 180.0) {
-            return Err(crate::Error::BadParameter("fovy must be in (0, 180) degrees"));
+            return Err(crate::Error::BadParameter(
+                "fovy must be in (0, 180) degrees",
+            ));
         }
         if aspect.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater) {
             return Err(crate::Error::BadParameter("aspect must be positive"));
@@ -144,7 +152,9 @@ impl Mat4 {
         let half = fovy_deg * (core::f32::consts::PI / 360.0);
         let (s, c) = fmath::sin_cos(half);
         let f = c / s;
-        let mut m = Mat4 { cols: [[0.0; 4]; 4] };
+        let mut m = Mat4 {
+            cols: [[0.0; 4]; 4],
+        };
         m.cols[0][0] = f / aspect;
         m.cols[1][1] = f;
         m.cols[2][2] = (far + near) / (near - far);

@@ -22,7 +22,11 @@ pub fn floor(x: f32) -> f32 {
 /// ```
 pub fn sqrt(x: f32) -> f32 {
     if !(x > 0.0) || !x.is_finite() {
-        return if x == 0.0 || x.is_infinite() && x > 0.0 { x } else { f32::NAN };
+        return if x == 0.0 || x.is_infinite() && x > 0.0 {
+            x
+        } else {
+            f32::NAN
+        };
     }
     let mut y = f32::from_bits((x.to_bits() >> 1) + 0x1fbd_1df5);
     for _ in 0..3 {
@@ -49,8 +53,14 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
     let r = (x - k * PIO2_HI) - k * PIO2_LO;
     let r2 = r * r;
     // Taylor polynomials, |r| <= pi/4 (+ a little): error < 1e-8 before rounding.
-    let s = r * (1.0 + r2 * (-1.0 / 6.0 + r2 * (1.0 / 120.0 + r2 * (-1.0 / 5040.0 + r2 * (1.0 / 362_880.0)))));
-    let c = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24.0 + r2 * (-1.0 / 720.0 + r2 * (1.0 / 40_320.0 + r2 * (-1.0 / 3_628_800.0)))));
+    let s = r
+        * (1.0
+            + r2 * (-1.0 / 6.0
+                + r2 * (1.0 / 120.0 + r2 * (-1.0 / 5040.0 + r2 * (1.0 / 362_880.0)))));
+    let c = 1.0
+        + r2 * (-0.5
+            + r2 * (1.0 / 24.0
+                + r2 * (-1.0 / 720.0 + r2 * (1.0 / 40_320.0 + r2 * (-1.0 / 3_628_800.0)))));
     match (k as i64).rem_euclid(4) {
         0 => (s, c),
         1 => (c, -s),

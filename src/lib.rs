@@ -5,14 +5,24 @@
 
 pub mod builder;
 pub mod camera;
+pub mod clip;
 mod error;
 pub mod fmath;
+pub mod formats;
 pub mod material;
 pub mod mesh;
+pub mod render;
+pub mod setup;
 pub mod shader;
+pub mod span;
+pub mod target;
 
 pub use builder::MeshBuf;
 pub use camera::{Camera, Mat4};
 pub use error::Error;
 pub use mesh::{Corner, Mesh, MeshTriangle};
+pub use render::{DrawOptions, Stats, draw};
+pub use setup::Cull;
 pub use shader::{Flat, Shader, VertexColor};
+pub use span::Interp;
+pub use target::Framebuffer;

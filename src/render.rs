@@ -1,0 +1,196 @@
+//! Draw calls: a mesh, a transform and a shader into a framebuffer, through
+//! the stages in order — vertex, clip, set-up, span, shade, target.
+
+use crate::clip::{ClipVertex, Clipped, Planes, clip_triangle};
+use crate::setup::{Cull, Skip, Triangle, Viewport, WinVertex, setup, to_window};
+use crate::span::{Interp, draw_row, rows};
+use crate::{Framebuffer, Mat4, Mesh, Shader};
+
+/// Options of a draw call, fixed for all its triangles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct DrawOptions {
+    /// How attributes are interpolated.
+    pub interp: Interp,
+    /// Which faces to skip.
+    pub cull: Cull,
+}
+
+/// What a draw call did, for callers who want to know.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Stats {
+    /// Triangles submitted.
+    pub triangles: u32,
+    /// Triangles (or pieces after clipping) that reached the span stage.
+    pub rasterized: u32,
+    /// Culled as back faces.
+    pub culled: u32,
+    /// Entirely outside the near, far or guard planes, or not finite.
+    pub clipped_away: u32,
+    /// Zero area after snapping.
+    pub degenerate: u32,
+    /// Outside the screen or the band.
+    pub offscreen: u32,
+    /// Pixels written (after the depth test).
+    pub pixels: u32,
+}
+
+impl core::ops::AddAssign for Stats {
+    fn add_assign(&mut self, o: Stats) {
+        self.triangles += o.triangles;
+        self.rasterized += o.rasterized;
+        self.culled += o.culled;
+        self.clipped_away += o.clipped_away;
+        self.degenerate += o.degenerate;
+        self.offscreen += o.offscreen;
+        self.pixels += o.pixels;
+    }
+}
+
+/// Draws `mesh` transformed by `mvp` (projection * view * model) with
+/// `shader` into `fb`. Cannot fail: input that cannot be drawn is skipped
+/// and counted in the returned [`Stats`].
+///
+/// ```
+/// use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
+/// use fixel::{Camera, DrawOptions, Flat, Framebuffer, Mat4, Mesh, draw};
+///
+/// const POS: [[f32; 3]; 3] = [[-1.0, -1.0, 0.0], [1.0, -1.0, 0.0], [0.0, 1.0, 0.0]];
+/// let mesh = Mesh::new(&POS, &[[0, 1, 2]]).unwrap();
+/// let cam = Camera::look_at_perspective(
+///     [0.0, 0.0, 3.0], [0.0; 3], [0.0, 1.0, 0.0], 60.0, 1.0, 0.1, 10.0,
+/// ).unwrap();
+/// let mut pixels = [Rgb565::BLACK; 32 * 32];
+/// let mut fb = Framebuffer::new(&mut pixels, 32, 32, 32).unwrap();
+/// let stats = draw(&mut fb, &mesh, &cam.view_projection(), &Flat(Rgb565::RED), &DrawOptions::default());
+/// assert!(stats.pixels > 100);
+/// assert_eq!(fb.pixel(16, 16), Some(Rgb565::RED));
+/// ```
+pub fn draw<S, const N: usize>(
+    fb: &mut Framebuffer<'_, S::Color>,
+    mesh: &Mesh<'_>,
+    mvp: &Mat4,
+    shader: &S,
+    opts: &DrawOptions,
+) -> Stats
+where
+    S: Shader<N>,
+{
+    if fb.has_depth() {
+        draw_mesh::<S, N, true>(fb, mesh, mvp, shader, opts)
+    } else {
+        draw_mesh::<S, N, false>(fb, mesh, mvp, shader, opts)
+    }
+}
+
+fn draw_mesh<S: Shader<N>, const N: usize, const DEPTH: bool>(
+    fb: &mut Framebuffer<'_, S::Color>,
+    mesh: &Mesh<'_>,
+    mvp: &Mat4,
+    shader: &S,
+    opts: &DrawOptions,
+) -> Stats {
+    let (w, h) = (fb.width(), fb.screen_height());
+    let vp = Viewport::new(w, h);
+    let planes = Planes::new(w, h);
+    let mut stats = Stats::default();
+    for t in mesh.triangles() {
+        stats.triangles += 1;
+        let corners = t.corners();
+        let var = shader.triangle(&corners);
+        let mut clip = [ClipVertex {
+            pos: [0.0; 4],
+            var: [0; N],
+        }; 3];
+        for k in 0..3 {
+            clip[k] = ClipVertex {
+                pos: mvp.transform(corners[k].position),
+                var: var[k],
+            };
+        }
+        match clip_triangle(&planes, &clip) {
+            Clipped::Outside => stats.clipped_away += 1,
+            Clipped::Inside => {
+                let win = [0, 1, 2].map(|k| to_window(&clip[k], &vp));
+                match win {
+                    [Some(a), Some(b), Some(c)] => {
+                        piece::<S, N, DEPTH>(fb, [&a, &b, &c], &vp, shader, opts, &mut stats)
+                    }
+                    _ => stats.clipped_away += 1,
+                }
+            }
+            Clipped::Polygon(poly) => {
+                let mut win: heapless::Vec<WinVertex<N>, 9> = heapless::Vec::new();
+                for v in &poly {
+                    match to_window(v, &vp) {
+                        Some(wv) => {
+                            let _ = win.push(wv);
+                        }
+                        None => break,
+                    }
+                }
+                if win.len() != poly.len() {
+                    stats.clipped_away += 1;
+                    continue;
+                }
+                for i in 1..win.len() - 1 {
+                    piece::<S, N, DEPTH>(
+                        fb,
+                        [&win[0], &win[i], &win[i + 1]],
+                        &vp,
+                        shader,
+                        opts,
+                        &mut stats,
+                    );
+                }
+            }
+        }
+    }
+    stats
+}
+
+/// Sets up and rasterizes one triangle (or one piece of a clipped one).
+fn piece<S: Shader<N>, const N: usize, const DEPTH: bool>(
+    fb: &mut Framebuffer<'_, S::Color>,
+    v: [&WinVertex<N>; 3],
+    vp: &Viewport,
+    shader: &S,
+    opts: &DrawOptions,
+    stats: &mut Stats,
+) {
+    match setup(v, opts.cull, vp) {
+        Ok(tri) => {
+            stats.rasterized += 1;
+            stats.pixels += raster::<S, N, DEPTH>(fb, &tri, shader, opts.interp);
+        }
+        Err(Skip::Culled) => stats.culled += 1,
+        Err(Skip::Degenerate) => stats.degenerate += 1,
+        Err(Skip::Offscreen) => stats.offscreen += 1,
+    }
+}
+
+/// Walks the rows of `tri` that lie in the band.
+pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool>(
+    fb: &mut Framebuffer<'_, S::Color>,
+    tri: &Triangle<N>,
+    shader: &S,
+    interp: Interp,
+) -> u32 {
+    let y0 = fb.y0() as i32;
+    let y1 = y0 + fb.rows() as i32 - 1;
+    let mut written = 0;
+    for (py, xl, xr) in rows(tri, y0, y1) {
+        let Some((row, depth)) = fb.row_mut((py - y0) as usize) else {
+            continue;
+        };
+        let (a, b) = (xl as usize, xr as usize + 1);
+        let Some(pixels) = row.get_mut(a..b) else {
+            continue;
+        };
+        let depth: &mut [u16] = match depth {
+            Some(d) if DEPTH => d.get_mut(a..b).unwrap_or_default(),
+            _ => &mut [],
+        };
+        written += draw_row::<S, N, DEPTH>(tri, shader, interp, py, xl, xr, pixels, depth);
+    }
+    written
+}

@@ -1,0 +1,215 @@
+//! Where pixels go: the caller's framebuffer slice (a whole screen or a band
+//! of rows of a taller one), an optional `u16` depth buffer, and an adapter
+//! that sends a finished band to any embedded-graphics `DrawTarget`.
+//!
+//! This is the only stage that writes memory, and it writes only inside the
+//! slices it was given: every row it hands out is a checked sub-slice.
+
+use crate::Error;
+use embedded_graphics_core::{
+    draw_target::DrawTarget,
+    pixelcolor::PixelColor,
+    prelude::{Point, Size},
+    primitives::Rectangle,
+};
+
+/// The largest screen width and height fixel draws (window coordinates
+/// then fit its fixed-point edge functions with room for the guard band).
+pub const MAX_SCREEN: usize = 4096;
+
+/// The value a cleared depth buffer holds: the far plane.
+pub const DEPTH_FAR: u16 = u16::MAX;
+
+/// A framebuffer the caller owns: rows `y0 .. y0 + rows` of a screen
+/// `width x screen_height` pixels, row `y` of the band starting at
+/// `pixels[y * stride]`, with an optional depth buffer of `width x rows`.
+///
+/// ```
+/// use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
+/// use fixel::Framebuffer;
+/// let mut pixels = [Rgb565::BLACK; 320 * 16];
+/// let mut depth = [0u16; 320 * 16];
+/// // Rows 32..48 of a 320x240 screen.
+/// let fb = Framebuffer::band(&mut pixels, 320, 320, 240, 32, 16).unwrap()
+///     .with_depth(&mut depth).unwrap();
+/// assert_eq!((fb.y0(), fb.rows()), (32, 16));
+/// assert!(Framebuffer::new(&mut [Rgb565::BLACK; 10], 4, 4, 4).is_err());
+/// ```
+#[derive(Debug)]
+pub struct Framebuffer<'a, C> {
+    pixels: &'a mut [C],
+    depth: Option<&'a mut [u16]>,
+    width: usize,
+    stride: usize,
+    screen_height: usize,
+    y0: usize,
+    rows: usize,
+}
+
+impl<'a, C: PixelColor> Framebuffer<'a, C> {
+    /// A whole screen of `width x height` with the given row `stride`.
+    pub fn new(
+        pixels: &'a mut [C],
+        width: usize,
+        height: usize,
+        stride: usize,
+    ) -> Result<Self, Error> {
+        Self::band(pixels, width, stride, height, 0, height)
+    }
+
+    /// Rows `y0 .. y0 + rows` of a screen `width x screen_height`.
+    pub fn band(
+        pixels: &'a mut [C],
+        width: usize,
+        stride: usize,
+        screen_height: usize,
+        y0: usize,
+        rows: usize,
+    ) -> Result<Self, Error> {
+        if width == 0 || screen_height == 0 || rows == 0 {
+            return Err(Error::ZeroSize);
+        }
+        if width > MAX_SCREEN || screen_height > MAX_SCREEN {
+            return Err(Error::TooLarge { max: MAX_SCREEN });
+        }
+        if stride < width {
+            return Err(Error::StrideTooSmall { stride, width });
+        }
+        if y0 >= screen_height || rows > screen_height - y0 {
+            return Err(Error::BandOutsideScreen {
+                y0,
+                rows,
+                height: screen_height,
+            });
+        }
+        let needed = (rows - 1) * stride + width;
+        if pixels.len() < needed {
+            return Err(Error::SliceTooShort {
+                len: pixels.len(),
+                needed,
+            });
+        }
+        Ok(Framebuffer {
+            pixels,
+            depth: None,
+            width,
+            stride,
+            screen_height,
+            y0,
+            rows,
+        })
+    }
+
+    /// Adds a depth buffer of `width x rows` (stride `width`); draws then
+    /// test less-than against it.
+    pub fn with_depth(mut self, depth: &'a mut [u16]) -> Result<Self, Error> {
+        let needed = self.width * self.rows;
+        if depth.len() < needed {
+            return Err(Error::SliceTooShort {
+                len: depth.len(),
+                needed,
+            });
+        }
+        self.depth = Some(depth);
+        Ok(self)
+    }
+
+    /// Screen width in pixels.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+    /// Height of the whole screen the band belongs to.
+    pub fn screen_height(&self) -> usize {
+        self.screen_height
+    }
+    /// First screen row of the band.
+    pub fn y0(&self) -> usize {
+        self.y0
+    }
+    /// Rows in the band.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+    /// Whether a depth buffer is attached.
+    pub fn has_depth(&self) -> bool {
+        self.depth.is_some()
+    }
+
+    /// Fills the band's pixels with `color` and its depth (if any) with [`DEPTH_FAR`].
+    pub fn clear(&mut self, color: C) {
+        for y in 0..self.rows {
+            if let Some(row) = self
+                .pixels
+                .get_mut(y * self.stride..y * self.stride + self.width)
+            {
+                row.fill(color);
+            }
+        }
+        if let Some(d) = self.depth.as_deref_mut() {
+            d.fill(DEPTH_FAR);
+        }
+    }
+
+    /// Moves the band to start at screen row `y0` (same size), e.g. to
+    /// draw a tall screen band by band through one small buffer.
+    pub fn set_y0(&mut self, y0: usize) -> Result<(), Error> {
+        if y0 >= self.screen_height || self.rows > self.screen_height - y0 {
+            return Err(Error::BandOutsideScreen {
+                y0,
+                rows: self.rows,
+                height: self.screen_height,
+            });
+        }
+        self.y0 = y0;
+        Ok(())
+    }
+
+    /// Pixel at screen coordinates `(x, y)`, if it lies in the band.
+    pub fn pixel(&self, x: usize, y: usize) -> Option<C> {
+        if x >= self.width || y < self.y0 || y >= self.y0 + self.rows {
+            return None;
+        }
+        self.pixels.get((y - self.y0) * self.stride + x).copied()
+    }
+
+    /// Depth at screen coordinates `(x, y)`, if there is a depth buffer and the pixel is in the band.
+    pub fn depth_at(&self, x: usize, y: usize) -> Option<u16> {
+        if x >= self.width || y < self.y0 || y >= self.y0 + self.rows {
+            return None;
+        }
+        self.depth
+            .as_deref()?
+            .get((y - self.y0) * self.width + x)
+            .copied()
+    }
+
+    /// Band row `y` (0-based in the band) as pixel and optional depth slices of `width` each.
+    #[inline]
+    pub(crate) fn row_mut(&mut self, y: usize) -> Option<(&mut [C], Option<&mut [u16]>)> {
+        let start = y * self.stride;
+        let row = self.pixels.get_mut(start..start + self.width)?;
+        let depth = match self.depth.as_deref_mut() {
+            Some(d) => Some(d.get_mut(y * self.width..(y + 1) * self.width)?),
+            None => None,
+        };
+        Some((row, depth))
+    }
+
+    /// Sends the band to `display` at its place on the screen, with one
+    /// `fill_contiguous` call.
+    pub fn flush_to<D: DrawTarget<Color = C>>(&self, display: &mut D) -> Result<(), D::Error> {
+        let area = Rectangle::new(
+            Point::new(0, self.y0 as i32),
+            Size::new(self.width as u32, self.rows as u32),
+        );
+        let (w, s) = (self.width, self.stride);
+        let colors = (0..self.rows).flat_map(move |y| {
+            self.pixels
+                .get(y * s..y * s + w)
+                .unwrap_or(&[])
+                .iter()
+                .copied()
+        });
+        display.fill_contiguous(&area, colors)
+    }
+}
