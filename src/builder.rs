@@ -119,7 +119,9 @@ impl<const V: usize, const T: usize> MeshBuf<V, T> {
         uv_scale: [f32; 2],
     ) -> Result<(), Error> {
         if nx == 0 || nz == 0 {
-            return Err(Error::BadParameter("a grid needs at least one cell each way"));
+            return Err(Error::BadParameter(
+                "a grid needs at least one cell each way",
+            ));
         }
         let (cx, cz) = (usize::from(nx), usize::from(nz));
         self.reserve((cx + 1) * (cz + 1), 2 * cx * cz)?;
@@ -162,9 +164,16 @@ impl<const V: usize, const T: usize> MeshBuf<V, T> {
 
     /// Appends a UV sphere (see [`MeshBuf::uv_sphere`]) with uv scaled by
     /// `uv_scale` (`sphere_floor` uses `[4.0, 2.0]`).
-    pub fn add_uv_sphere(&mut self, seg_u: u16, seg_v: u16, uv_scale: [f32; 2]) -> Result<(), Error> {
+    pub fn add_uv_sphere(
+        &mut self,
+        seg_u: u16,
+        seg_v: u16,
+        uv_scale: [f32; 2],
+    ) -> Result<(), Error> {
         if seg_u < 3 || seg_v < 2 {
-            return Err(Error::BadParameter("a UV sphere needs seg_u >= 3 and seg_v >= 2"));
+            return Err(Error::BadParameter(
+                "a UV sphere needs seg_u >= 3 and seg_v >= 2",
+            ));
         }
         let (su, sv) = (usize::from(seg_u), usize::from(seg_v));
         self.reserve((su + 1) * (sv + 1), 2 * su * sv)?;

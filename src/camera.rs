@@ -138,7 +138,7 @@ impl Mat4 {
         far: f32,
     ) -> Result<Mat4, crate::Error> {
         let finite = [fovy_deg, aspect, near, far].iter().all(|v| v.is_finite());
-        if !finite || !(fovy_deg > 0.0 && fovy_deg < 180.0) {
+        if !(finite && fovy_deg > 0.0 && fovy_deg < 180.0) {
             return Err(crate::Error::BadParameter(
                 "fovy must be in (0, 180) degrees",
             ));

@@ -47,7 +47,7 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
         return (f32::NAN, f32::NAN);
     }
     const FRAC_2_PI: f32 = core::f32::consts::FRAC_2_PI;
-    const PIO2_HI: f32 = 1.570_796_3; // f32 nearest pi/2
+    const PIO2_HI: f32 = core::f32::consts::FRAC_PI_2; // f32 nearest pi/2
     const PIO2_LO: f32 = -4.371_139e-8; // pi/2 - PIO2_HI
     let k = floor(x * FRAC_2_PI + 0.5);
     let r = (x - k * PIO2_HI) - k * PIO2_LO;

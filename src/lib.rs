@@ -1,6 +1,10 @@
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+// `!(x >= 0.0)` is how this crate says "not a non-negative number, NaN included".
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Loops over the N varyings index several arrays in step; indices read best there.
+#![allow(clippy::needless_range_loop)]
 //! fixel: texture-mapped triangle meshes in fixed point, for microcontrollers.
 
 pub mod builder;

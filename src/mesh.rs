@@ -33,7 +33,10 @@ impl<'a> Mesh<'a> {
         if positions.len() > 1 << 16 {
             return Err(Error::TooManyVertices(positions.len()));
         }
-        if let Some(vertex) = positions.iter().position(|p| p.iter().any(|c| !c.is_finite())) {
+        if let Some(vertex) = positions
+            .iter()
+            .position(|p| p.iter().any(|c| !c.is_finite()))
+        {
             return Err(Error::NonFinite {
                 table: "position",
                 vertex,
@@ -62,7 +65,10 @@ impl<'a> Mesh<'a> {
     pub fn with_uvs(mut self, uvs: &'a [[f32; 2]]) -> Result<Self, Error> {
         self.check_len("uv", uvs.len())?;
         if let Some(vertex) = uvs.iter().position(|p| p.iter().any(|c| !c.is_finite())) {
-            return Err(Error::NonFinite { table: "uv", vertex });
+            return Err(Error::NonFinite {
+                table: "uv",
+                vertex,
+            });
         }
         self.uvs = Some(uvs);
         Ok(self)
@@ -119,7 +125,10 @@ impl<'a> Mesh<'a> {
     /// Triangle `i`, or `None` past the end.
     pub fn triangle(&self, i: usize) -> Option<MeshTriangle<'a>> {
         let indices = *self.triangles.get(i)?;
-        Some(MeshTriangle { mesh: *self, indices })
+        Some(MeshTriangle {
+            mesh: *self,
+            indices,
+        })
     }
 
     /// All triangles in order.
@@ -136,10 +145,7 @@ impl<'a> Mesh<'a> {
         let i = usize::from(i);
         Corner {
             position: self.positions.get(i).copied().unwrap_or([0.0; 3]),
-            uv: self
-                .uvs
-                .and_then(|t| t.get(i).copied())
-                .unwrap_or([0.0; 2]),
+            uv: self.uvs.and_then(|t| t.get(i).copied()).unwrap_or([0.0; 2]),
             color: self
                 .colors
                 .and_then(|t| t.get(i).copied())
