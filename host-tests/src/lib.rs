@@ -1,1 +1,5 @@
 //! Float reference and accuracy tooling for fixel.
+#![warn(missing_docs)]
+
+pub mod metrics;
+pub mod reference;
