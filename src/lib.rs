@@ -21,6 +21,9 @@ pub mod shader;
 pub mod span;
 pub mod target;
 
+#[cfg(test)]
+mod tests;
+
 pub use builder::MeshBuf;
 pub use camera::{Camera, Mat4};
 pub use error::Error;

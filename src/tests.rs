@@ -1,0 +1,580 @@
+//! Whole-pipeline tests of the core: fill rule, clipping, bands, bad input.
+
+extern crate std;
+use std::vec;
+use std::vec::Vec;
+
+use crate::target::DEPTH_FAR;
+use crate::*;
+use embedded_graphics_core::pixelcolor::{Gray8, GrayColor, Rgb888, RgbColor};
+
+/// xorshift64*: deterministic test randomness without dependencies.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+    fn f(&mut self, lo: f32, hi: f32) -> f32 {
+        lo + (hi - lo) * ((self.next() >> 40) as f32 / (1u64 << 24) as f32)
+    }
+}
+
+/// How many triangles of `mesh` cover each pixel (each drawn alone).
+fn coverage(mesh: &Mesh, mvp: &Mat4, w: usize, h: usize, cull: Cull) -> Vec<u32> {
+    let mut count = vec![0u32; w * h];
+    let mut px = vec![Gray8::BLACK; w * h];
+    for t in mesh.indices() {
+        let one = [*t];
+        let single = Mesh::new(mesh.positions(), &one).unwrap();
+        px.fill(Gray8::BLACK);
+        let mut fb = Framebuffer::new(&mut px, w, h, w).unwrap();
+        let opts = DrawOptions {
+            cull,
+            ..Default::default()
+        };
+        draw(&mut fb, &single, mvp, &Flat(Gray8::WHITE), &opts);
+        for (c, p) in count.iter_mut().zip(&px) {
+            *c += u32::from(p.luma() > 0);
+        }
+    }
+    count
+}
+
+/// A projection that puts clip (x, y) straight on the window: x, y in pixels,
+/// with h taken from the vertex's z (so "random h" is random z here).
+fn pixel_mvp(w: usize, h: usize) -> Mat4 {
+    // clip = (2x/W - 1) * hz ... we want x_ndc = 2x/W - 1 for any h: multiply by h.
+    // Use h = z: clip.x = (2/W) x z - z is not linear; instead the mesh stores
+    // pre-multiplied positions (x*h, y*h) and h in z, see `premul`.
+    let mut m = Mat4::IDENTITY;
+    m.cols[0] = [2.0 / w as f32, 0.0, 0.0, 0.0];
+    m.cols[1] = [0.0, -2.0 / h as f32, 0.0, 0.0];
+    m.cols[2] = [-1.0, 1.0, 0.0, 1.0];
+    m.cols[3] = [0.0, 0.0, 0.0, 0.0];
+    m
+}
+
+/// Position whose window image is pixel point (x, y) with homogeneous h.
+fn premul(x: f32, y: f32, h: f32) -> [f32; 3] {
+    [x * h, y * h, h]
+}
+
+#[test]
+fn closed_fan_covers_each_pixel_once() {
+    let (w, h) = (64usize, 64usize);
+    let mut rng = Rng(7);
+    let n = 37;
+    let mut pos = vec![premul(31.3, 30.7, 1.0)];
+    for i in 0..n {
+        let a = i as f32 / n as f32 * core::f32::consts::TAU;
+        let (s, c) = fmath::sin_cos(a);
+        pos.push(premul(31.3 + 60.0 * c, 30.7 + 60.0 * s, rng.f(0.2, 5.0)));
+    }
+    let tris: Vec<[u16; 3]> = (0..n as u16)
+        .map(|i| [0, 1 + i, 1 + (i + 1) % n as u16])
+        .collect();
+    let mesh = Mesh::new(&pos, &tris).unwrap();
+    let cov = coverage(&mesh, &pixel_mvp(w, h), w, h, Cull::None);
+    assert!(
+        cov.iter().all(|&c| c == 1),
+        "{:?}",
+        cov.iter().filter(|&&c| c != 1).count()
+    );
+}
+
+#[test]
+fn jittered_grid_with_random_h_is_watertight() {
+    let (w, h) = (80usize, 60usize);
+    for seed in 1..6 {
+        let mut rng = Rng(seed);
+        let (nx, ny) = (9usize, 7usize);
+        let mut pos = Vec::new();
+        for j in 0..=ny {
+            for i in 0..=nx {
+                // Border vertices sit outside the screen so the grid covers it all.
+                let border = i == 0 || j == 0 || i == nx || j == ny;
+                let jit = if border { 0.0 } else { 3.7 };
+                let x = -8.0 + i as f32 * (w as f32 + 16.0) / nx as f32 + rng.f(-jit, jit);
+                let y = -8.0 + j as f32 * (h as f32 + 16.0) / ny as f32 + rng.f(-jit, jit);
+                pos.push(premul(x, y, rng.f(0.1, 10.0)));
+            }
+        }
+        let mut tris = Vec::new();
+        for j in 0..ny {
+            for i in 0..nx {
+                let a = (j * (nx + 1) + i) as u16;
+                let (b, c) = (a + 1, a + nx as u16 + 1);
+                // Alternate the diagonal to get both orientations of shared edges.
+                if (i + j) % 2 == 0 {
+                    tris.push([a, c, b]);
+                    tris.push([b, c, c + 1]);
+                } else {
+                    tris.push([a, c, c + 1]);
+                    tris.push([a, c + 1, b]);
+                }
+            }
+        }
+        let mesh = Mesh::new(&pos, &tris).unwrap();
+        let cov = coverage(&mesh, &pixel_mvp(w, h), w, h, Cull::None);
+        let bad = cov.iter().filter(|&&c| c != 1).count();
+        assert_eq!(bad, 0, "seed {seed}: {bad} pixels not covered exactly once");
+    }
+}
+
+#[test]
+fn edges_through_pixel_centres_follow_top_left_rule() {
+    // Two triangles splitting a square whose edges run exactly through pixel centres.
+    let (w, h) = (16usize, 16usize);
+    let pos = [
+        premul(2.5, 2.5, 1.0),
+        premul(10.5, 2.5, 1.0),
+        premul(2.5, 10.5, 1.0),
+        premul(10.5, 10.5, 1.0),
+    ];
+    let tris = [[0u16, 2, 1], [1, 2, 3]];
+    let mesh = Mesh::new(&pos, &tris).unwrap();
+    let cov = coverage(&mesh, &pixel_mvp(w, h), w, h, Cull::None);
+    for y in 0..h {
+        for x in 0..w {
+            // Top edge y = 2.5 and left edge x = 2.5 are in; bottom and right are out.
+            let inside = (2..10).contains(&x) && (2..10).contains(&y);
+            assert_eq!(cov[y * w + x], u32::from(inside), "pixel ({x}, {y})");
+        }
+    }
+}
+
+#[test]
+fn snapping_rounds_to_nearest_256th() {
+    let vp = setup::Viewport::new(100, 100);
+    let v = clip::ClipVertex::<0> {
+        pos: [0.00001, 0.0, 0.0, 1.0],
+        var: [],
+    };
+    let wv = setup::to_window(&v, &vp).unwrap();
+    assert_eq!((wv.x, wv.y), (50 * 256, 50 * 256));
+    let v = clip::ClipVertex::<0> {
+        pos: [-1.0 + 2.0 * (1.0 / 512.0 + 1e-5) / 100.0, 1.0, 0.0, 1.0],
+        var: [],
+    };
+    assert_eq!(setup::to_window(&v, &vp).unwrap().x, 1);
+}
+
+#[test]
+fn back_faces_are_culled() {
+    let (w, h) = (16usize, 16usize);
+    // Clockwise on the y-down screen is counter-clockwise in GL's window: front.
+    let pos = [
+        premul(1.0, 1.0, 1.0),
+        premul(14.0, 1.0, 1.0),
+        premul(1.0, 14.0, 1.0),
+    ];
+    let front = Mesh::new(&pos, &[[0, 2, 1]]).unwrap();
+    let back = Mesh::new(&pos, &[[0, 1, 2]]).unwrap();
+    let mvp = pixel_mvp(w, h);
+    assert!(coverage(&front, &mvp, w, h, Cull::Back).iter().sum::<u32>() > 50);
+    assert_eq!(
+        coverage(&back, &mvp, w, h, Cull::Back).iter().sum::<u32>(),
+        0
+    );
+    assert!(coverage(&back, &mvp, w, h, Cull::None).iter().sum::<u32>() > 50);
+}
+
+fn camera(eye: [f32; 3], target: [f32; 3], near: f32, far: f32, w: usize, h: usize) -> Mat4 {
+    Camera::look_at_perspective(
+        eye,
+        target,
+        [0.0, 1.0, 0.0],
+        60.0,
+        w as f32 / h as f32,
+        near,
+        far,
+    )
+    .unwrap()
+    .view_projection()
+}
+
+#[test]
+fn huge_ground_quad_seen_from_just_above_renders() {
+    let (w, h) = (64usize, 48usize);
+    let pos = [
+        [-500.0, 0.0, -500.0],
+        [500.0, 0.0, -500.0],
+        [-500.0, 0.0, 500.0],
+        [500.0, 0.0, 500.0],
+    ];
+    let tris = [[0u16, 2, 1], [1, 2, 3]];
+    let mesh = Mesh::new(&pos, &tris).unwrap();
+    let mvp = camera([0.0, 0.01, 0.0], [0.0, 0.01, -1.0], 0.01, 1.0e4, w, h);
+    let mut px = vec![Gray8::BLACK; w * h];
+    let mut fb = Framebuffer::new(&mut px, w, h, w).unwrap();
+    let st = draw(
+        &mut fb,
+        &mesh,
+        &mvp,
+        &Flat(Gray8::WHITE),
+        &DrawOptions::default(),
+    );
+    // Looking level: everything below the horizon (the middle row) is ground.
+    for y in 0..h {
+        for x in 0..w {
+            let lit = px[y * w + x].luma() > 0;
+            if y >= h / 2 + 1 {
+                assert!(lit, "ground missing at ({x}, {y}), {st:?}");
+            }
+            if y < h / 2 - 1 {
+                assert!(!lit, "sky drawn at ({x}, {y})");
+            }
+        }
+    }
+    // The same with the camera inside the quad's far corner region: still watertight.
+    let cov = coverage(&mesh, &mvp, w, h, Cull::None);
+    assert!(cov.iter().all(|&c| c <= 1));
+}
+
+#[test]
+fn near_plane_crossing_keeps_the_visible_part() {
+    let (w, h) = (32usize, 32usize);
+    // A wall through the eye's plane: one vertex behind the eye, then two.
+    let mvp = camera([0.0, 0.0, 0.0], [0.0, 0.0, -1.0], 0.1, 100.0, w, h);
+    for pos in [
+        [[-2.0, -1.0, -4.0], [2.0, -1.0, -4.0], [0.0, 1.0, 2.0f32]],
+        [[-1.0, -1.0, -4.0], [2.0, -1.0, 2.0], [0.0, 2.0, 3.0f32]],
+    ] {
+        let mesh = Mesh::new(&pos, &[[0, 1, 2]]).unwrap();
+        let cov = coverage(&mesh, &mvp, w, h, Cull::None);
+        assert!(
+            cov.iter().sum::<u32>() > 20,
+            "{pos:?} {}",
+            cov.iter().sum::<u32>()
+        );
+        assert!(cov.iter().all(|&c| c <= 1));
+    }
+}
+
+#[test]
+fn vertices_far_outside_screen_are_clipped_not_dropped() {
+    let (w, h) = (32usize, 32usize);
+    let big = 1.0e6f32;
+    let pos = [
+        premul(-big, -big, 1.0),
+        premul(big, 16.0, 1.0),
+        premul(-big, big, 1.0),
+    ];
+    let mesh = Mesh::new(&pos, &[[0, 1, 2]]).unwrap();
+    let cov = coverage(&mesh, &pixel_mvp(w, h), w, h, Cull::None);
+    assert!(
+        cov.iter().all(|&c| c == 1),
+        "a huge triangle over the screen covers all of it"
+    );
+}
+
+#[test]
+fn nan_inf_and_degenerate_are_skipped() {
+    let (w, h) = (16usize, 16usize);
+    let pos = [
+        premul(1.0, 1.0, 1.0),
+        premul(14.0, 1.0, 1.0),
+        premul(1.0, 14.0, 1.0),
+        premul(7.0, 1.0, 1.0),
+    ];
+    let mesh = Mesh::new(&pos, &[[0, 1, 3], [0, 0, 1]]).unwrap();
+    let mut px = vec![Gray8::BLACK; w * h];
+    let mut fb = Framebuffer::new(&mut px, w, h, w).unwrap();
+    let st = draw(
+        &mut fb,
+        &mesh,
+        &pixel_mvp(w, h),
+        &Flat(Gray8::WHITE),
+        &DrawOptions::default(),
+    );
+    assert_eq!((st.degenerate, st.pixels), (2, 0));
+    // A matrix that overflows f32 gives infinities: skipped, nothing written.
+    let mut m = pixel_mvp(w, h);
+    m.cols[0][0] = f32::MAX;
+    let mesh = Mesh::new(&pos, &[[0, 1, 2]]).unwrap();
+    let st = draw(
+        &mut fb,
+        &mesh,
+        &m,
+        &Flat(Gray8::WHITE),
+        &DrawOptions::default(),
+    );
+    assert_eq!(st.pixels, 0);
+    assert_eq!(st.clipped_away, 1);
+    assert!(Mesh::new(&[[f32::NAN, 0.0, 0.0]], &[]).is_err());
+    assert!(Mesh::new(&[[f32::INFINITY, 0.0, 0.0]], &[]).is_err());
+}
+
+/// A scene with depth and colours to compare bands and full frames.
+fn colour_scene() -> (Vec<[f32; 3]>, Vec<[u8; 3]>, Vec<[u16; 3]>) {
+    let mut rng = Rng(99);
+    let mut pos = Vec::new();
+    let mut col = Vec::new();
+    let mut tris = Vec::new();
+    for t in 0..60u16 {
+        for _ in 0..3 {
+            pos.push([rng.f(-3.0, 3.0), rng.f(-3.0, 3.0), rng.f(-4.0, 4.0)]);
+            col.push([rng.next() as u8, rng.next() as u8, rng.next() as u8]);
+        }
+        tris.push([3 * t, 3 * t + 1, 3 * t + 2]);
+    }
+    (pos, col, tris)
+}
+
+#[test]
+fn bands_equal_full_frame_for_every_interpolation() {
+    let (w, h) = (48usize, 40usize);
+    let (pos, col, tris) = colour_scene();
+    let mesh = Mesh::new(&pos, &tris).unwrap().with_colors(&col).unwrap();
+    let mvp = camera([0.5, 1.0, 6.0], [0.0, 0.0, 0.0], 0.5, 20.0, w, h);
+    let shader = VertexColor::<Rgb888>::new();
+    for interp in [
+        Interp::Affine,
+        Interp::Span8,
+        Interp::Span16,
+        Interp::Span32,
+        Interp::Perspective,
+    ] {
+        let opts = DrawOptions {
+            interp,
+            cull: Cull::None,
+        };
+        let mut full = vec![Rgb888::BLACK; w * h];
+        let mut fd = vec![0u16; w * h];
+        let mut fb = Framebuffer::new(&mut full, w, h, w)
+            .unwrap()
+            .with_depth(&mut fd)
+            .unwrap();
+        fb.clear(Rgb888::BLACK);
+        draw(&mut fb, &mesh, &mvp, &shader, &opts);
+        for rows in [1usize, 7, 16] {
+            let mut banded = vec![Rgb888::BLACK; w * h];
+            let mut y0 = 0;
+            while y0 < h {
+                let n = rows.min(h - y0);
+                let mut bp = vec![Rgb888::BLACK; w * n];
+                let mut bd = vec![0u16; w * n];
+                let mut fb = Framebuffer::band(&mut bp, w, w, h, y0, n)
+                    .unwrap()
+                    .with_depth(&mut bd)
+                    .unwrap();
+                fb.clear(Rgb888::BLACK);
+                draw(&mut fb, &mesh, &mvp, &shader, &opts);
+                banded[y0 * w..(y0 + n) * w].copy_from_slice(&bp);
+                y0 += n;
+            }
+            assert!(banded == full, "{interp:?} in bands of {rows}");
+        }
+    }
+}
+
+#[test]
+fn depth_test_keeps_the_nearest() {
+    let (w, h) = (16usize, 16usize);
+    let mvp = camera([0.0, 0.0, 5.0], [0.0; 3], 0.5, 20.0, w, h);
+    let pos = [
+        [-2.0, -2.0, 1.0],
+        [2.0, -2.0, 1.0],
+        [0.0, 2.0, 1.0], // near, red
+        [-2.0, -2.0, -1.0],
+        [2.0, -2.0, -1.0],
+        [0.0, 2.0, -1.0], // far, green
+    ];
+    let col = [
+        [255, 0, 0],
+        [255, 0, 0],
+        [255, 0, 0],
+        [0, 255, 0],
+        [0, 255, 0],
+        [0, 255, 0],
+    ];
+    let mesh = Mesh::new(&pos, &[[0, 1, 2], [3, 4, 5]])
+        .unwrap()
+        .with_colors(&col)
+        .unwrap();
+    let mut px = vec![Rgb888::BLACK; w * h];
+    let mut d = vec![0u16; w * h];
+    let mut fb = Framebuffer::new(&mut px, w, h, w)
+        .unwrap()
+        .with_depth(&mut d)
+        .unwrap();
+    fb.clear(Rgb888::BLACK);
+    draw(
+        &mut fb,
+        &mesh,
+        &mvp,
+        &VertexColor::<Rgb888>::new(),
+        &DrawOptions::default(),
+    );
+    assert_eq!(fb.pixel(8, 8), Some(Rgb888::RED));
+    assert!(fb.depth_at(8, 8).unwrap() < DEPTH_FAR);
+}
+
+#[test]
+fn perspective_is_exact_where_affine_is_not() {
+    // A quad receding in depth with u from 0 to 1 (as a colour channel):
+    // at the centre of the screen, perspective-correct u equals the analytic value.
+    let (w, h) = (64usize, 64usize);
+    let mvp = camera([0.0, 0.0, 0.0], [0.0, 0.0, -1.0], 0.1, 100.0, w, h);
+    let pos = [
+        [-1.0, -1.0, -1.0],
+        [1.0, -1.0, -1.0],
+        [-1.0, 1.0, -9.0],
+        [1.0, 1.0, -9.0],
+    ];
+    let col = [[0, 0, 0], [0, 0, 0], [255, 0, 0], [255, 0, 0]];
+    let mesh = Mesh::new(&pos, &[[0, 1, 2], [1, 3, 2]])
+        .unwrap()
+        .with_colors(&col)
+        .unwrap();
+    let red_at = |interp| {
+        let mut px = vec![Rgb888::BLACK; w * h];
+        let mut fb = Framebuffer::new(&mut px, w, h, w).unwrap();
+        draw(
+            &mut fb,
+            &mesh,
+            &mvp,
+            &VertexColor::<Rgb888>::new(),
+            &DrawOptions {
+                interp,
+                cull: Cull::None,
+            },
+        );
+        (0..h).map(|y| px[y * w + 32].r()).collect::<Vec<u8>>()
+    };
+    let persp = red_at(Interp::Perspective);
+    let affine = red_at(Interp::Affine);
+    // Analytic: the ray through row y hits the plane at parameter t (0 at z=-1, 1 at z=-9).
+    let f = 1.0 / (30.0f64.to_radians()).tan();
+    let mut worst_p = 0.0f64;
+    let mut worst_a = 0.0f64;
+    for y in 0..h {
+        let ndc_y = 1.0 - 2.0 * (y as f64 + 0.5) / h as f64;
+        // Point on plane: (y, z) = (-1 + 2t, -1 - 8t); projected ndc_y = f * y / -z.
+        // ndc_y (1 + 8t) = f (-1 + 2t)  =>  t = (ndc_y + f) / (2f - 8 ndc_y)
+        let t = (ndc_y + f) / (2.0 * f - 8.0 * ndc_y);
+        if !(0.0..=1.0).contains(&t) || persp[y] == 0 && t > 0.01 {
+            continue;
+        }
+        worst_p = worst_p.max((persp[y] as f64 - 255.0 * t).abs());
+        worst_a = worst_a.max((affine[y] as f64 - 255.0 * t).abs());
+    }
+    assert!(worst_p <= 1.0, "perspective off by {worst_p}");
+    assert!(
+        worst_a > 20.0,
+        "affine should be visibly wrong, off by {worst_a}"
+    );
+}
+
+#[test]
+fn bad_targets_are_errors() {
+    let mut px = vec![Gray8::BLACK; 100];
+    assert_eq!(
+        Framebuffer::new(&mut px, 0, 10, 10).unwrap_err(),
+        Error::ZeroSize
+    );
+    assert_eq!(
+        Framebuffer::new(&mut px, 10, 0, 10).unwrap_err(),
+        Error::ZeroSize
+    );
+    assert_eq!(
+        Framebuffer::new(&mut px, 10, 10, 9).unwrap_err(),
+        Error::StrideTooSmall {
+            stride: 9,
+            width: 10
+        }
+    );
+    assert_eq!(
+        Framebuffer::new(&mut px, 10, 11, 10).unwrap_err(),
+        Error::SliceTooShort {
+            len: 100,
+            needed: 110
+        }
+    );
+    assert!(matches!(
+        Framebuffer::band(&mut px, 10, 10, 20, 15, 10),
+        Err(Error::BandOutsideScreen { .. })
+    ));
+    assert!(matches!(
+        Framebuffer::new(&mut px, 5000, 1, 5000),
+        Err(Error::TooLarge { .. })
+    ));
+    let mut d = vec![0u16; 50];
+    assert!(
+        Framebuffer::new(&mut px, 10, 10, 10)
+            .unwrap()
+            .with_depth(&mut d)
+            .is_err()
+    );
+    // A 1x1 target draws its one pixel.
+    let mut one = [Gray8::BLACK];
+    let mut fb = Framebuffer::new(&mut one, 1, 1, 1).unwrap();
+    let pos = [
+        premul(-1.0, -1.0, 1.0),
+        premul(3.0, -1.0, 1.0),
+        premul(-1.0, 3.0, 1.0),
+    ];
+    let mesh = Mesh::new(&pos, &[[0, 1, 2]]).unwrap();
+    draw(
+        &mut fb,
+        &mesh,
+        &pixel_mvp(1, 1),
+        &Flat(Gray8::WHITE),
+        &DrawOptions::default(),
+    );
+    assert_eq!(one[0], Gray8::WHITE);
+}
+
+#[test]
+fn bad_meshes_are_errors() {
+    let p = [[0.0f32; 3]; 3];
+    assert!(matches!(
+        Mesh::new(&p, &[[0, 1, 3]]),
+        Err(Error::IndexOutOfRange { index: 3, .. })
+    ));
+    assert!(matches!(
+        Mesh::new(&p, &[[0, 1, 2]])
+            .unwrap()
+            .with_uvs(&[[0.0; 2]; 2]),
+        Err(Error::TableLength { table: "uv", .. })
+    ));
+    assert!(matches!(
+        Mesh::new(&p, &[[0, 1, 2]])
+            .unwrap()
+            .with_uvs(&[[f32::NAN, 0.0]; 3]),
+        Err(Error::NonFinite { table: "uv", .. })
+    ));
+    assert!(matches!(
+        MeshBuf::<10, 10>::cube(),
+        Err(Error::Capacity { .. })
+    ));
+}
+
+#[test]
+fn writes_stay_inside_the_stride_padding() {
+    // Stride 20, width 12: the padding columns must never be written.
+    let (w, h, stride) = (12usize, 10usize, 20usize);
+    let mut px = vec![Gray8::new(7); stride * h];
+    let mut fb = Framebuffer::new(&mut px, w, h, stride).unwrap();
+    let pos = [
+        premul(-50.0, -50.0, 1.0),
+        premul(80.0, -5.0, 2.0),
+        premul(-5.0, 90.0, 0.5),
+    ];
+    let mesh = Mesh::new(&pos, &[[0, 1, 2]]).unwrap();
+    draw(
+        &mut fb,
+        &mesh,
+        &pixel_mvp(w, h),
+        &Flat(Gray8::WHITE),
+        &DrawOptions::default(),
+    );
+    for y in 0..h {
+        for x in w..stride {
+            assert_eq!(px[y * stride + x], Gray8::new(7));
+        }
+    }
+}
