@@ -25,6 +25,25 @@ impl RefVertex {
     }
 }
 
+impl RefVertex {
+    /// A white vertex at window position `(xw, yw)` (pixels, y down) and
+    /// depth `zw` of a `width x height` screen, for a draw call with
+    /// identity matrices: the position is the point's normalised device
+    /// coordinates (exact when `width` and `height` are powers of two and
+    /// the coordinates dyadic).
+    pub fn window(width: u32, height: u32, xw: f64, yw: f64, zw: f64, uv: [f64; 2]) -> Self {
+        let x = 2.0 * xw / f64::from(width) - 1.0;
+        let y = 1.0 - 2.0 * yw / f64::from(height);
+        RefVertex::new([x, y, 2.0 * zw - 1.0], uv)
+    }
+
+    /// Sets the colour.
+    pub fn with_color(mut self, color: [u8; 3]) -> Self {
+        self.color = color;
+        self
+    }
+}
+
 impl From<fixel::Corner> for RefVertex {
     /// Widens the corner's `f32` values to `f64` (exactly).
     fn from(c: fixel::Corner) -> Self {
