@@ -192,7 +192,7 @@ impl Frame<'_> {
                         let n = n.max(1);
                         let k0 = xs + (px - xs) / n * n;
                         let k1 = (k0 + n).min(xe);
-                        if k0 == px || k1 == k0 {
+                        if px == k0 || px == k1 {
                             knot(px)
                         } else {
                             let (a0, a1) = (knot(k0), knot(k1));
