@@ -6,10 +6,14 @@
 //! computes fixed-point varyings (reduced by a common period so large
 //! coordinates keep their precision), its per-pixel stage is integer only.
 
+pub mod solid;
 pub mod texture;
 pub mod trig;
+pub mod volume;
 
+pub use solid::{Marble, NoiseShader, SmoothStripes, Stripes};
 pub use texture::{
-    Bilinear, Filter, Hermite, Modulated, Nearest, Origin, Sampler, Texel, TexelCoord, Texture,
+    Bilinear, Filter, Hermite, Modulated, Nearest, Origin, Sampler, TexelCoord, Texel, Texture,
     Textured, Unfiltered, Wrap,
 };
+pub use volume::{NOISE_16, ValueNoise, Volume, VolumeSampler, VolumeShader, noise_table};
