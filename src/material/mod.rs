@@ -7,13 +7,15 @@
 //! coordinates keep their precision), its per-pixel stage is integer only.
 
 pub mod solid;
+pub mod sphere;
 pub mod texture;
 pub mod trig;
 pub mod volume;
 
 pub use solid::{Marble, NoiseShader, SmoothStripes, Stripes};
+pub use sphere::{SphereMap, sphere_uv};
 pub use texture::{
-    Bilinear, Filter, Hermite, Modulated, Nearest, Origin, Sampler, TexelCoord, Texel, Texture,
+    Bilinear, Filter, Hermite, Modulated, Nearest, Origin, Sampler, Texel, TexelCoord, Texture,
     Textured, Unfiltered, Wrap,
 };
 pub use volume::{NOISE_16, ValueNoise, Volume, VolumeSampler, VolumeShader, noise_table};

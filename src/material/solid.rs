@@ -34,20 +34,28 @@ use crate::{Corner, Error, Shader};
 /// a span of 2^15 half periods within one triangle.
 fn phases(dir_w: &[f64; 3], p: [[f32; 3]; 3]) -> [i32; 3] {
     // Products of f32 values are exact in f64; the sums round at 2^-53.
-    let a = p.map(|p| f64::from(p[0]) * dir_w[0] + f64::from(p[1]) * dir_w[1] + f64::from(p[2]) * dir_w[2]);
+    let a = p.map(|p| {
+        f64::from(p[0]) * dir_w[0] + f64::from(p[1]) * dir_w[1] + f64::from(p[2]) * dir_w[2]
+    });
     let min = a[0].min(a[1]).min(a[2]);
     let k = 2.0 * floor_f64(min * 0.5);
     a.map(|a| {
         let r = (a - k) * 65536.0; // a - k rounds at most at 2^-53 |a|
         let r = floor_f64(r + 0.5);
-        if r < 2_147_483_647.0 { r as i32 } else { i32::MAX } // NaN: 0
+        if r < 2_147_483_647.0 {
+            r as i32
+        } else {
+            i32::MAX
+        } // NaN: 0
     })
 }
 
 /// Checks a stripe direction and width; `dir / w` in `f64`.
 fn direction(dir: [f32; 3], width: f32) -> Result<[f64; 3], Error> {
     if !(width > 0.0) || !width.is_finite() {
-        return Err(Error::BadParameter("stripe width must be finite and positive"));
+        return Err(Error::BadParameter(
+            "stripe width must be finite and positive",
+        ));
     }
     if dir.iter().any(|d| !d.is_finite()) {
         return Err(Error::BadParameter("stripe direction must be finite"));
@@ -96,7 +104,11 @@ impl<O: PixelColor> Shader<1> for Stripes<O> {
     fn shade(&self, v: &[i32; 1]) -> O {
         // sin(pi a) > 0 iff a mod 2 is in (0, 1).
         let m = (v[0] as u32) & 0x1_FFFF;
-        if m != 0 && m < 0x1_0000 { self.c0 } else { self.c1 }
+        if m != 0 && m < 0x1_0000 {
+            self.c0
+        } else {
+            self.c1
+        }
     }
 }
 
@@ -196,7 +208,9 @@ impl<'a, O> Marble<'a, O> {
         let dir_w = direction(dir, width)?;
         let a = f64::from(amplitude) / f64::from(width);
         if !a.is_finite() || a.abs() > f64::from(MAX_MARBLE_AMPLITUDE) {
-            return Err(Error::BadParameter("marble amplitude must be finite and at most 1024 stripe widths"));
+            return Err(Error::BadParameter(
+                "marble amplitude must be finite and at most 1024 stripe widths",
+            ));
         }
         // delta phase (16.16) = a / 2 * G / (255 * 256) * 65536 with G = 2 g - 255 * 256,
         // |G| <= 2^16: m = a * 128 / 255 * 2^shift, |m| < 2^15.
@@ -245,7 +259,10 @@ pub struct NoiseShader<'a, O> {
 impl<'a, O> NoiseShader<'a, O> {
     /// The shader.
     pub fn new(noise: ValueNoise<'a>) -> Self {
-        NoiseShader { noise, _o: PhantomData }
+        NoiseShader {
+            noise,
+            _o: PhantomData,
+        }
     }
 }
 
@@ -317,7 +334,10 @@ mod tests {
             let got = sin_pi(HalfTurns::from_bits(a)).to_num::<f64>();
             worst = worst.max((got - want).abs());
         }
-        std::println!("stripe sine max error {worst:e} (bound 2^-12 = {:e})", 1.0 / 4096.0);
+        std::println!(
+            "stripe sine max error {worst:e} (bound 2^-12 = {:e})",
+            1.0 / 4096.0
+        );
         assert!(worst <= 1.0 / 4096.0, "{worst}");
     }
 
@@ -331,7 +351,11 @@ mod tests {
             let z = ((r.unit() - 0.5) * 2000.0) as f32;
             let got = s.shade(&s.triangle(&[corner([0.0, 1.0, z]); 3])[0]);
             let phase = f64::from(z) * 2.0 / 0.5;
-            let want = if (PI * phase).sin() > 0.0 { Rgb888::WHITE } else { Rgb888::BLACK };
+            let want = if (PI * phase).sin() > 0.0 {
+                Rgb888::WHITE
+            } else {
+                Rgb888::BLACK
+            };
             // Only within 2^-16 half period of a zero may they differ.
             let near = (phase - phase.round()).abs() < 2.0e-5;
             if got != want {
@@ -340,7 +364,11 @@ mod tests {
             }
             let x = ((r.unit() - 0.5) * 100.0) as f32;
             let got = u.shade(&u.triangle(&[corner([x, 0.0, 0.0]); 3])[0]);
-            let want = if f64::from(x).sin() > 0.0 { Rgb888::WHITE } else { Rgb888::BLACK };
+            let want = if f64::from(x).sin() > 0.0 {
+                Rgb888::WHITE
+            } else {
+                Rgb888::BLACK
+            };
             assert!(got == want || f64::from(x).sin().abs() < 1e-4, "x {x}");
         }
         assert!(disagree < 20);

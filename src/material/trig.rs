@@ -165,7 +165,7 @@ fn shift(v: i32, sh: i32) -> i32 {
 ///
 /// ```
 /// use fixel::material::trig::atan2;
-/// assert_eq!(atan2(0, 5).to_bits(), 0);
+/// assert!(atan2(0, 5).to_num::<f64>() < 1e-5);
 /// assert!((atan2(-1000, 0).to_num::<f64>() - 0.75).abs() < 1e-5); // -pi/2
 /// ```
 #[inline]

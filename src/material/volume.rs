@@ -22,7 +22,10 @@ use core::marker::PhantomData;
 
 use embedded_graphics_core::pixelcolor::{Gray8, GrayColor, PixelColor, Rgb888};
 
-use super::texture::{Axis, FILTERED_FRAC_BITS, Filter, TEXEL_FRAC_BITS, TexelCoord, Texel, Wrap, check_size, lerp, rgb888};
+use super::texture::{
+    Axis, FILTERED_FRAC_BITS, Filter, TEXEL_FRAC_BITS, Texel, TexelCoord, Wrap, check_size, lerp,
+    rgb888,
+};
 use crate::{Corner, Error, Shader};
 
 /// Largest width, height or depth of a [`Volume`].
@@ -97,7 +100,9 @@ impl<'a, C: Copy> VolumeSampler<'a, C> {
     /// [`Error::BadParameter`] if a value is NaN or infinite.
     pub fn transform(self, scale: [f32; 3], offset: [f32; 3]) -> Result<Self, Error> {
         if scale.iter().chain(offset.iter()).any(|v| !v.is_finite()) {
-            return Err(Error::BadParameter("volume scale and offset must be finite"));
+            return Err(Error::BadParameter(
+                "volume scale and offset must be finite",
+            ));
         }
         Ok(VolumeSampler {
             scale: scale.map(f64::from),
@@ -114,7 +119,11 @@ impl<'a, C: Copy> VolumeSampler<'a, C> {
     /// Varyings (texel space, [`TexelCoord`] bits, origin shift for `F`) of
     /// three object-space points.
     pub fn varyings<F: Filter>(&self, p: [[f32; 3]; 3]) -> [[i32; 3]; 3] {
-        let shift = if F::INTERPOLATES { 1 << (TEXEL_FRAC_BITS - 1) } else { 0 };
+        let shift = if F::INTERPOLATES {
+            1 << (TEXEL_FRAC_BITS - 1)
+        } else {
+            0
+        };
         let axis = |a: usize| {
             // Exact products of f32 values; q in 32.32 (saturating, NaN 0).
             let q = p.map(|c| {
@@ -130,7 +139,11 @@ impl<'a, C: Copy> VolumeSampler<'a, C> {
     /// Filter `F` at texel-space varyings `q`, on `K` channels of each texel
     /// given by `channels`: 8.8 results (`0..=65280`).
     #[inline(always)]
-    pub fn filter<F: Filter, const K: usize>(&self, q: [TexelCoord; 3], channels: impl Fn(C) -> [u8; K]) -> [u32; K] {
+    pub fn filter<F: Filter, const K: usize>(
+        &self,
+        q: [TexelCoord; 3],
+        channels: impl Fn(C) -> [u8; K],
+    ) -> [u32; K] {
         let q = q.map(TexelCoord::to_bits);
         let [ax, ay, az] = &self.axes;
         let i = q.map(|c| c >> TEXEL_FRAC_BITS);
@@ -191,11 +204,15 @@ impl<'a, C: Texel, F: Filter, O> VolumeShader<'a, C, F, O> {
 impl<C: Texel, F: Filter, O: PixelColor + From<Rgb888>> Shader<3> for VolumeShader<'_, C, F, O> {
     type Color = O;
     fn triangle(&self, corners: &[Corner; 3]) -> [[i32; 3]; 3] {
-        self.sampler.varyings::<F>(corners.each_ref().map(|c| c.position))
+        self.sampler
+            .varyings::<F>(corners.each_ref().map(|c| c.position))
     }
     #[inline(always)]
     fn shade(&self, v: &[i32; 3]) -> O {
-        O::from(rgb888(self.sampler.filter::<F, 3>(v.map(TexelCoord::from_bits), Texel::rgb)))
+        O::from(rgb888(
+            self.sampler
+                .filter::<F, 3>(v.map(TexelCoord::from_bits), Texel::rgb),
+        ))
     }
 }
 
@@ -286,14 +303,20 @@ mod tests {
         }
         let w: [f64; 3] = core::array::from_fn(|a| {
             let f = s[a] - i[a];
-            if hermite { 3.0 * f * f - 2.0 * f * f * f } else { f }
+            if hermite {
+                3.0 * f * f - 2.0 * f * f * f
+            } else {
+                f
+            }
         });
         let mut sum = 0.0;
         for dz in 0..2 {
             for dy in 0..2 {
                 for dx in 0..2 {
                     let d = [dx, dy, dz];
-                    let wt: f64 = (0..3).map(|a| if d[a] == 1 { w[a] } else { 1.0 - w[a] }).product();
+                    let wt: f64 = (0..3)
+                        .map(|a| if d[a] == 1 { w[a] } else { 1.0 - w[a] })
+                        .product();
                     sum += wt * at(d);
                 }
             }
@@ -306,7 +329,9 @@ mod tests {
         let mut worst: f64 = 0.0;
         for (dims, table) in [([5usize, 4, 3], &t[..]), ([16, 16, 16], &NOISE_16[..])] {
             let v = Volume::new(table, dims[0], dims[1], dims[2]).unwrap();
-            let s = VolumeSampler::new(v).transform([0.7, -1.3, 2.0], [0.25, 0.0, -3.5]).unwrap();
+            let s = VolumeSampler::new(v)
+                .transform([0.7, -1.3, 2.0], [0.25, 0.0, -3.5])
+                .unwrap();
             let shader = VolumeShader::<_, F, Rgb888>::new(s);
             let mut x = 12345u32;
             let mut rnd = || {
@@ -324,7 +349,8 @@ mod tests {
                     color: [255; 3],
                 };
                 let got = shader.shade(&shader.triangle(&[c; 3])[0]);
-                let q: [f64; 3] = core::array::from_fn(|a| f64::from(p[a]) * s.scale[a] + s.offset[a]);
+                let q: [f64; 3] =
+                    core::array::from_fn(|a| f64::from(p[a]) * s.scale[a] + s.offset[a]);
                 let want = reference(&v, q, hermite, F::INTERPOLATES);
                 let err = (f64::from(got.r()) - want).abs();
                 if !F::INTERPOLATES {
@@ -355,7 +381,11 @@ mod tests {
         let mut x = 9u32;
         for _ in 0..5000 {
             x = x.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-            let q = [x as i32 >> 6, (x.rotate_left(11) as i32) >> 6, (x.rotate_left(22) as i32) >> 6];
+            let q = [
+                x as i32 >> 6,
+                (x.rotate_left(11) as i32) >> 6,
+                (x.rotate_left(22) as i32) >> 6,
+            ];
             let c = s.filter::<Hermite, 1>(q.map(TexelCoord::from_bits), |g| [g.luma()]);
             assert_eq!(c, [77 << 8]);
             assert!(n.value(q) <= 255 << 8);
