@@ -149,6 +149,8 @@ mod tests {
         std::println!("sphere_uv vs uv_sphere vertices: max error {worst:e} rad");
         assert!(worst < 2e-4, "{worst}");
         assert_eq!(sphere_uv([0.0; 3]), [0.0, 0.0]);
+        assert_eq!(sphere_uv([0.0, 2.0, 0.0]), [0.0, 0.0]);
+        assert_eq!(sphere_uv([0.0, -2.0, 0.0]), [0.0, 1.0]);
         assert_eq!(sphere_uv([f32::NAN, 1.0, 0.0]), [0.0, 0.0]);
     }
 

@@ -220,7 +220,8 @@ pub fn acos(c: Cosine) -> Turns {
 /// `theta = atan2(z, x)` and `phi = acos(y / |p|) = atan2(|(x, z)|, y)`, as
 /// `(theta / 2 pi mod 1, phi / pi)`, i.e. the sphere map's `(u, v)`, `u` in
 /// turns (2^32 per turn) and `v` in 1.31 (2^31 for `v = 1`). No division or
-/// square root: the length `|(x, z)|` is CORDIC's by-product.
+/// square root: the length `|(x, z)|` is CORDIC's by-product. On the y axis
+/// `u = 0`; at the origin `(0, 0)`.
 #[inline]
 pub(crate) fn sphere_angles(x: i32, y: i32, z: i32) -> (u32, u32) {
     let m = x.unsigned_abs() | y.unsigned_abs() | z.unsigned_abs();
@@ -230,6 +231,10 @@ pub(crate) fn sphere_angles(x: i32, y: i32, z: i32) -> (u32, u32) {
     let sh = normalize_shift(m);
     let (x, y, z) = (shift(x, sh), shift(y, sh), shift(z, sh));
     let (theta, r_gain) = cordic_vector(x, z);
+    if (x | z) == 0 {
+        // On the axis: atan2(0, 0) = 0 as in f64, and the pole exactly.
+        return (0, if y >= 0 { 0 } else { 0x8000_0000 });
+    }
     // y with the same gain as r: |y| < 2^28, gain < 1.65, so < 2^29.
     let y_gain = ((i64::from(y) * CORDIC_GAIN_Q30) >> 30) as i32;
     // r_gain < 1.65 * sqrt(2) * 2^28 < 2^30: halve both for CORDIC's headroom.
