@@ -157,7 +157,7 @@ fn piece<S: Shader<N>, const N: usize, const DEPTH: bool>(
     opts: &DrawOptions,
     stats: &mut Stats,
 ) {
-    match setup(v, opts.cull, vp) {
+    match setup(v, opts.cull, opts.interp != Interp::Affine, vp) {
         Ok(tri) => {
             stats.rasterized += 1;
             stats.pixels += raster::<S, N, DEPTH>(fb, &tri, shader, opts.interp);

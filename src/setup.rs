@@ -6,15 +6,18 @@
 //! Edge functions are exact `i64` integers over snapped coordinates, with
 //! Direct3D's top-left rule, so triangles that share an edge never both draw
 //! a pixel and never leave a gap, whatever their `h`. Attributes use the
-//! notes' perspective-correct barycentrics (11.4):
-//! `b_k = (e_k / h_k) / sum_j (e_j / h_j)` from the exact screen barycentrics
-//! `e_k`, then `a = a_0 + b_1 (a_1 - a_0) + b_2 (a_2 - a_0)`.
+//! notes' perspective-correct interpolation (11.4): `1/h` and `a/h` are
+//! linear in screen space, so the set-up builds integer planes for
+//! `q = w` (`w = 1/h` relative to the nearest corner) and, per varying,
+//! `m = w (a - a_0)`, and the span stage divides: `a = a_0 + m / q`.
+//! Planes are exact integer functions of the pixel (no accumulated
+//! stepping error: stepping and direct evaluation give the same bits), with
+//! gradients rounded once, in `i128`, at set-up.
 
 use crate::clip::ClipVertex;
 use crate::fmath;
 use crate::formats::{
-    BARY_BITS, Bary, DEPTH_FRAC_BITS, DepthQ, PERSP_BITS, PerspWeight, Recip, SUBPIXEL_ONE,
-    Subpixel, recip_norm,
+    DEPTH_FRAC_BITS, DepthQ, PERSP_BITS, Recip, SUBPIXEL_ONE, Subpixel, recip_norm,
 };
 
 /// Largest window coordinate (in [`Subpixel`] units) the set-up accepts.
@@ -138,29 +141,90 @@ pub enum Skip {
     Offscreen,
 }
 
+/// Fractional scale of the `q` plane: `1 << Q_BITS` is `q = 1` (the nearest corner).
+const Q_BITS: u32 = 62;
+/// Fractional bits of an `m` plane below one LSB of its varying.
+const M_BITS: u32 = 30;
+/// Fractional bits of the depth plane below one LSB of [`DepthQ`].
+const Z_BITS: u32 = 24;
+
+/// An attribute plane `v(px, py) = v0 + gx * ox + gy * oy` over subpixel
+/// offsets `(ox, oy)` of the pixel centre from corner 0, in wrapping `i64`
+/// arithmetic (exact modulo 2^64, so the in-range result is exact).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Plane {
+    v0: i64,
+    gx: i64,
+    gy: i64,
+}
+
+impl Plane {
+    /// The plane through values `v` at the corners, given `n_x = sum v_k (-dy_k)`
+    /// and `n_y = sum v_k dx_k` over the edges, divided by `2A` with `inv`.
+    fn new(v0: i64, n: [i128; 2], inv: &AreaRecip) -> Plane {
+        Plane {
+            v0,
+            gx: inv.div(n[0]),
+            gy: inv.div(n[1]),
+        }
+    }
+
+    /// Value at subpixel offset `(ox, oy)` from corner 0.
+    #[inline(always)]
+    pub fn at(&self, ox: i64, oy: i64) -> i64 {
+        self.v0
+            .wrapping_add(self.gx.wrapping_mul(ox))
+            .wrapping_add(self.gy.wrapping_mul(oy))
+    }
+
+    /// Change per pixel to the right.
+    #[inline(always)]
+    pub fn step_x(&self) -> i64 {
+        self.gx.wrapping_mul(i64::from(SUBPIXEL_ONE))
+    }
+}
+
+/// `x / 2A` for `i128` numerators, by a normalised reciprocal (no divide).
+struct AreaRecip(Recip);
+
+impl AreaRecip {
+    fn div(&self, n: i128) -> i64 {
+        let mag = n.unsigned_abs();
+        // Keep the top 64 bits of |n| so the product fits 128 bits.
+        let bits = 128 - mag.leading_zeros();
+        let drop = bits.saturating_sub(64);
+        let m = (mag >> drop) as u64;
+        let p = u128::from(m) * u128::from(self.0.mant);
+        let shift = self.0.shift;
+        let q = if shift >= drop {
+            p >> (shift - drop).min(127)
+        } else {
+            p << (drop - shift).min(127)
+        };
+        let q = q.min(i64::MAX as u128) as i64;
+        if n < 0 { -q } else { q }
+    }
+}
+
 /// A triangle ready for the span stage.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Triangle<const N: usize> {
-    /// Edge functions; edge `k` is opposite corner `k`, so `E_k / 2A` is the
-    /// screen barycentric of corner `k`.
+    /// Edge functions; edge `k` is opposite corner `k`.
     pub edges: [Edge; 3],
     /// First and last pixel row of the bounding box, inside the screen.
     pub rows: (i32, i32),
     /// First and last pixel column of the bounding box, inside the screen.
     pub cols: (i32, i32),
-    /// Right shift that brings `2A` (and every edge value inside) under `2^30`.
-    shift: u32,
-    /// `2A >> shift`.
-    area: i64,
-    inv_area: Recip,
-    /// Perspective weights `1/h_k` over the largest, 0.24.
-    w: [PerspWeight; 3],
+    /// Corner 0 in subpixels, the origin of the planes.
+    origin: (i64, i64),
+    /// `q = w` in `2^-62` (perspective) or `q = 1` (affine).
+    q: Plane,
+    /// `m_k = w (a_k - a_k0)` in `2^-30` LSB of varying `k`.
+    m: [Plane; N],
+    /// Depth in 16.8 with 24 more fractional bits, rounding offset included.
+    z: Plane,
+    /// Varyings at corner 0.
     var0: [i32; N],
-    d1: [i64; N],
-    d2: [i64; N],
-    z0: i64,
-    dz1: i64,
-    dz2: i64,
 }
 
 /// Values at one pixel: varyings and depth (16.8, rounding offset included).
@@ -172,10 +236,20 @@ pub struct Sample<const N: usize> {
     pub z: DepthQ,
 }
 
-/// Sets up one triangle. `v` in the order the mesh gives it.
+/// The planes of a triangle evaluated at one pixel, ready to step right.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PlaneValues<const N: usize> {
+    q: i64,
+    m: [i64; N],
+    z: i64,
+}
+
+/// Sets up one triangle. `v` in the order the mesh gives it; `perspective`
+/// false gives screen-space (affine) interpolation.
 pub fn setup<const N: usize>(
     v: [&WinVertex<N>; 3],
     cull: Cull,
+    perspective: bool,
     vp: &Viewport,
 ) -> Result<Triangle<N>, Skip> {
     let cross = |a: &WinVertex<N>, b: &WinVertex<N>, c: &WinVertex<N>| {
@@ -217,86 +291,133 @@ pub fn setup<const N: usize>(
         Edge::new(v2.x, v2.y, v0.x, v0.y),
         Edge::new(v0.x, v0.y, v1.x, v1.y),
     ];
-    let bits = 64 - area2.leading_zeros();
-    let shift = bits.saturating_sub(30);
-    let area = area2 >> shift;
-    // Perspective weights relative to the largest 1/h (the nearest corner).
-    let m = v0.inv_h.max(v1.inv_h).max(v2.inv_h);
+    let inv = AreaRecip(Recip::new(area2 as u64));
+    // Edge k's change per subpixel: -dy_k in x, dx_k in y. Corner k's
+    // barycentric is E_k / 2A, so a plane through values v_k has gradient
+    // sum_k v_k (-dy_k, dx_k) / 2A; with v relative to v_0 only k = 1, 2 count.
+    let d = |e: &Edge| {
+        (
+            i128::from(e.a / i64::from(one)),
+            i128::from(e.b / i64::from(one)),
+        )
+    };
+    let (g1, g2) = (d(&edges[1]), d(&edges[2]));
+    let plane = |v0: i64, d1: i128, d2: i128| {
+        Plane::new(v0, [d1 * g1.0 + d2 * g2.0, d1 * g1.1 + d2 * g2.1], &inv)
+    };
+    // Perspective weights 1/h relative to the largest (the nearest corner).
     let full = (1u32 << PERSP_BITS) as f32;
-    let w = [v0, v1, v2].map(|c| ((c.inv_h / m) * full + 0.5).clamp(1.0, full) as u32);
-    let mut d1 = [0i64; N];
-    let mut d2 = [0i64; N];
+    let w: [i64; 3] = if perspective {
+        let m = v0.inv_h.max(v1.inv_h).max(v2.inv_h);
+        [v0, v1, v2].map(|c| ((c.inv_h / m) * full + 0.5).clamp(1.0, full) as i64)
+    } else {
+        [1 << PERSP_BITS; 3]
+    };
+    let qs = Q_BITS - PERSP_BITS;
+    let q = plane(
+        w[0] << qs,
+        i128::from(w[1] - w[0]) << qs,
+        i128::from(w[2] - w[0]) << qs,
+    );
+    let mut m = [Plane::default(); N];
+    // m at corner j is w_j (a_j - a_0) in 2^-30 LSB: W_j (2^24 scale) * d * 2^6.
+    let mscale = 1i128 << (M_BITS - PERSP_BITS);
     for k in 0..N {
-        d1[k] = i64::from(v1.var[k]) - i64::from(v0.var[k]);
-        d2[k] = i64::from(v2.var[k]) - i64::from(v0.var[k]);
+        let d1 = i128::from(v1.var[k]) - i128::from(v0.var[k]);
+        let d2 = i128::from(v2.var[k]) - i128::from(v0.var[k]);
+        m[k] = plane(
+            0,
+            i128::from(w[1]) * d1 * mscale,
+            i128::from(w[2]) * d2 * mscale,
+        );
     }
+    let zr = (1i64 << (DEPTH_FRAC_BITS - 1)) << Z_BITS;
+    let z = plane(
+        (i64::from(v0.z) << Z_BITS) + zr,
+        i128::from(v1.z - v0.z) << Z_BITS,
+        i128::from(v2.z - v0.z) << Z_BITS,
+    );
     Ok(Triangle {
         edges,
         rows,
         cols,
-        shift,
-        area,
-        inv_area: Recip::new(area as u64),
-        w,
+        origin: (i64::from(v0.x), i64::from(v0.y)),
+        q,
+        m,
+        z,
         var0: v0.var,
-        d1,
-        d2,
-        z0: i64::from(v0.z) + (1 << (DEPTH_FRAC_BITS - 1)),
-        dz1: i64::from(v1.z) - i64::from(v0.z),
-        dz2: i64::from(v2.z) - i64::from(v0.z),
     })
 }
 
 impl<const N: usize> Triangle<N> {
-    /// Normalised screen barycentrics `(e0, e1, e2)` at a pixel, summing to `area`.
+    /// The planes at the centre of pixel `(px, py)`.
     #[inline(always)]
-    fn bary(&self, px: i32, py: i32) -> [i64; 3] {
-        let e1 = (self.edges[1].at(px, py) >> self.shift).clamp(0, self.area);
-        let e2 = (self.edges[2].at(px, py) >> self.shift).clamp(0, self.area - e1);
-        [self.area - e1 - e2, e1, e2]
+    pub fn planes_at(&self, px: i32, py: i32) -> PlaneValues<N> {
+        let one = i64::from(SUBPIXEL_ONE);
+        let ox = i64::from(px) * one + one / 2 - self.origin.0;
+        let oy = i64::from(py) * one + one / 2 - self.origin.1;
+        let mut m = [0i64; N];
+        for k in 0..N {
+            m[k] = self.m[k].at(ox, oy);
+        }
+        PlaneValues {
+            q: self.q.at(ox, oy),
+            m,
+            z: self.z.at(ox, oy),
+        }
     }
 
-    /// Varyings and depth at the centre of pixel `(px, py)`, exactly
-    /// perspective-correct (`PERSPECTIVE`) or affine in screen space.
-    #[inline]
-    pub fn sample<const PERSPECTIVE: bool>(&self, px: i32, py: i32) -> Sample<N> {
-        let e = self.bary(px, py);
-        // Screen barycentrics in 1.30 (depth is affine in screen space).
-        let s1 = self.inv_area.ratio30(e[1] as u32) as Bary;
-        let s2 = self.inv_area.ratio30(e[2] as u32) as Bary;
-        let z = self.z0 + ((s1 * self.dz1 + s2 * self.dz2) >> BARY_BITS);
-        let (b1, b2) = if PERSPECTIVE && N > 0 {
-            perspective_bary(e, self.w)
-        } else {
-            (s1, s2)
-        };
-        let mut var = self.var0;
+    /// The planes' change over `n` pixels to the right.
+    #[inline(always)]
+    pub fn steps(&self, n: i64) -> PlaneValues<N> {
+        let mut m = [0i64; N];
         for k in 0..N {
-            let a = i64::from(self.var0[k]) + ((b1 * self.d1[k] + b2 * self.d2[k]) >> BARY_BITS);
-            var[k] = a.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32;
+            m[k] = self.m[k].step_x().wrapping_mul(n);
         }
-        Sample {
-            var,
-            z: z.clamp(0, 65535 << DEPTH_FRAC_BITS) as i32,
+        PlaneValues {
+            q: self.q.step_x().wrapping_mul(n),
+            m,
+            z: self.z.step_x().wrapping_mul(n),
         }
+    }
+
+    /// Varyings and depth from plane values: the perspective division
+    /// `a = a_0 + m / q`, by a normalised reciprocal (no divide instruction).
+    #[inline(always)]
+    pub fn resolve(&self, p: &PlaneValues<N>) -> Sample<N> {
+        let z = (p.z >> Z_BITS).clamp(0, 65535 << DEPTH_FRAC_BITS) as i32;
+        let mut var = self.var0;
+        if N > 0 {
+            let q = p.q.max(1);
+            let l = q.leading_zeros() - 1; // q << l has its top bit at 62
+            let qs = ((q << l) >> 31) as u32; // in [2^31, 2^32)
+            let r = i64::from(recip_norm(qs)); // ~ 2^63 / qs
+            for k in 0..N {
+                let ms = (p.m[k].wrapping_shl(l) >> 32) as i32;
+                let da = (i64::from(ms) * r) >> 30;
+                var[k] = (i64::from(self.var0[k]) + da)
+                    .clamp(i64::from(i32::MIN), i64::from(i32::MAX))
+                    as i32;
+            }
+        }
+        Sample { var, z }
+    }
+
+    /// Varyings and depth at the centre of pixel `(px, py)`.
+    #[inline]
+    pub fn sample(&self, px: i32, py: i32) -> Sample<N> {
+        self.resolve(&self.planes_at(px, py))
     }
 }
 
-/// `b_k = e_k w_k / sum_j e_j w_j` for k = 1, 2, in 1.30, without a divide instruction.
-#[inline(always)]
-fn perspective_bary(e: [i64; 3], w: [PerspWeight; 3]) -> (Bary, Bary) {
-    let n0 = e[0] as u64 * u64::from(w[0]);
-    let n1 = e[1] as u64 * u64::from(w[1]);
-    let n2 = e[2] as u64 * u64::from(w[2]);
-    let q = n0 + n1 + n2; // < 2^56, and > 0 since the e_k sum to area >= 1 and w_k >= 1
-    let bits = 64 - q.leading_zeros();
-    let (qn, n1, n2) = if bits > 32 {
-        let s = bits - 32;
-        (q >> s, n1 >> s, n2 >> s)
-    } else {
-        let s = 32 - bits;
-        (q << s, n1 << s, n2 << s)
-    };
-    let r = u64::from(recip_norm(qn as u32)); // ~ 2^63 / qn
-    (((n1 * r) >> 33) as Bary, ((n2 * r) >> 33) as Bary)
+impl<const N: usize> PlaneValues<N> {
+    /// Adds `d` (from [`Triangle::steps`]).
+    #[inline(always)]
+    pub fn add(&mut self, d: &PlaneValues<N>) {
+        self.q = self.q.wrapping_add(d.q);
+        for k in 0..N {
+            self.m[k] = self.m[k].wrapping_add(d.m[k]);
+        }
+        self.z = self.z.wrapping_add(d.z);
+    }
 }

@@ -184,7 +184,8 @@ where
     }
 }
 
-/// Exact perspective at every pixel.
+/// Exact perspective at every pixel: the planes step right by exact
+/// integer increments and are divided at each pixel.
 #[inline]
 fn per_pixel<S: Shader<N>, const N: usize, const DEPTH: bool>(
     tri: &Triangle<N>,
@@ -194,34 +195,35 @@ fn per_pixel<S: Shader<N>, const N: usize, const DEPTH: bool>(
     pixels: &mut [S::Color],
     depth: &mut [u16],
 ) -> u32 {
-    let mut n = 0;
-    let mut px = x_first;
+    let mut p = tri.planes_at(x_first, py);
+    let d = tri.steps(1);
     if DEPTH {
-        for (p, d) in pixels.iter_mut().zip(depth.iter_mut()) {
-            let s = tri.sample::<true>(px, py);
-            let z = (s.z >> DEPTH_FRAC_BITS) as u16;
-            if z < *d {
-                *d = z;
-                *p = shader.shade(&s.var);
+        let mut n = 0;
+        for (px, z) in pixels.iter_mut().zip(depth.iter_mut()) {
+            let s = tri.resolve(&p);
+            let sz = (s.z >> DEPTH_FRAC_BITS) as u16;
+            if sz < *z {
+                *z = sz;
+                *px = shader.shade(&s.var);
                 n += 1;
             }
-            px += 1;
+            p.add(&d);
         }
+        n
     } else {
-        for p in pixels.iter_mut() {
-            *p = shader.shade(&tri.sample::<true>(px, py).var);
-            px += 1;
+        for px in pixels.iter_mut() {
+            *px = shader.shade(&tri.resolve(&p).var);
+            p.add(&d);
         }
-        n = pixels.len() as u32;
+        pixels.len() as u32
     }
-    n
 }
 
 /// Exact values at the endpoints of segments of `1 << log2` pixels (the whole
-/// row if `!PERSPECTIVE`, which is then affine), linear in between.
+/// row if `!SPANS`, for a triangle set up affine), linear in between.
 #[allow(clippy::too_many_arguments)]
 #[inline]
-fn segments<S: Shader<N>, const N: usize, const DEPTH: bool, const PERSPECTIVE: bool>(
+fn segments<S: Shader<N>, const N: usize, const DEPTH: bool, const SPANS: bool>(
     tri: &Triangle<N>,
     shader: &S,
     log2: u32,
@@ -232,21 +234,23 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool, const PERSPECTIVE: 
     depth: &mut [u16],
 ) -> u32 {
     let len_all = (x_last - x_first + 1) as usize;
-    let seg = if PERSPECTIVE { 1usize << log2 } else { len_all };
+    let seg = if SPANS { 1usize << log2 } else { len_all };
     let mut written = 0;
     let mut x = x_first;
-    let mut a: Sample<N> = tri.sample::<PERSPECTIVE>(x, py);
+    let mut p = tri.planes_at(x, py);
+    let d = tri.steps(seg as i64);
+    let mut a: Sample<N> = tri.resolve(&p);
     let mut start = 0usize;
     while start < len_all {
         let len = seg.min(len_all - start);
         let next = x + len as i32;
-        // The segment's far end: the next segment's first pixel, or the row's last.
         // Only a whole segment (always 1 << log2 pixels) ends before the row does.
         let (b, shift, recip) = if next <= x_last {
-            (tri.sample::<PERSPECTIVE>(next, py), log2, None)
+            p.add(&d);
+            (tri.resolve(&p), log2, None)
         } else if len > 1 {
             let r = Recip::new(len as u64 - 1);
-            (tri.sample::<PERSPECTIVE>(x_last, py), 0, Some(r))
+            (tri.sample(x_last, py), 0, Some(r))
         } else {
             (a, 0, None)
         };

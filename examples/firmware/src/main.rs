@@ -1,0 +1,138 @@
+//! fixel on emulated Cortex-M: renders the built-in scenes into a static
+//! 320x240 Rgb565 framebuffer with a u16 depth buffer, full frame and in
+//! 320x16 bands, and prints one line per scene and mode through semihosting:
+//! `scene=NAME crc32=XXXXXXXX covered=N insns=N`.
+//!
+//! Instructions are counted with QEMU's `-icount shift=7`: every instruction
+//! takes 2^7 ns of guest time and the CMSDK TIMER0 ticks at 25 MHz, so
+//! instructions = ticks * 40 / 128.
+
+#![no_std]
+#![no_main]
+
+use core::ptr::{read_volatile, write_volatile};
+use cortex_m_rt::{ExceptionFrame, entry, exception};
+use cortex_m_semihosting::{debug, hprintln};
+use embedded_graphics_core::pixelcolor::Rgb565;
+
+use fixel::Framebuffer;
+use fixel_scenes::frame::{self, Scenes, Summary};
+
+const TIMER0: *mut u32 = 0x4000_0000 as *mut u32;
+
+fn timer_start() {
+    // SAFETY: CMSDK TIMER0 registers on mps2 boards: CTRL, VALUE, RELOAD.
+    unsafe {
+        write_volatile(TIMER0.add(2), u32::MAX);
+        write_volatile(TIMER0.add(1), u32::MAX);
+        write_volatile(TIMER0, 1);
+    }
+}
+
+fn ticks() -> u32 {
+    // SAFETY: reading the VALUE register of TIMER0.
+    unsafe { read_volatile(TIMER0.add(1)) }
+}
+
+/// Instructions executed between two timer readings (the timer counts down).
+fn insns(t0: u32, t1: u32) -> u64 {
+    u64::from(t0.wrapping_sub(t1)) * 40 / 128
+}
+
+const W: usize = frame::WIDTH;
+const H: usize = frame::HEIGHT;
+const BAND: usize = 16;
+const BLACK: Rgb565 = Rgb565::new(0, 0, 0);
+
+static mut FB: [Rgb565; W * H] = [BLACK; W * H];
+static mut DEPTH: [u16; W * H] = [0; W * H];
+static mut BAND_FB: [Rgb565; W * BAND] = [BLACK; W * BAND];
+static mut BAND_DEPTH: [u16; W * BAND] = [0; W * BAND];
+
+#[entry]
+fn main() -> ! {
+    timer_start();
+    // SAFETY: main runs once and nothing else touches these buffers.
+    let (fb_px, fb_depth, band_px, band_depth) = unsafe {
+        (
+            &mut *core::ptr::addr_of_mut!(FB),
+            &mut *core::ptr::addr_of_mut!(DEPTH),
+            &mut *core::ptr::addr_of_mut!(BAND_FB),
+            &mut *core::ptr::addr_of_mut!(BAND_DEPTH),
+        )
+    };
+    let t0 = ticks();
+    let scenes = Scenes::new();
+    let build = insns(t0, ticks());
+    hprintln!("build_insns={}", build);
+    for &scene in frame::SCENES {
+        // Full frame: clear and render timed separately.
+        let Ok(fb) = Framebuffer::new(&mut fb_px[..], W, H, W) else {
+            fail("framebuffer")
+        };
+        let Ok(mut fb) = fb.with_depth(&mut fb_depth[..]) else {
+            fail("depth buffer")
+        };
+        let t0 = ticks();
+        fb.clear(BLACK);
+        let t1 = ticks();
+        scenes.draw(scene, &mut fb);
+        let t2 = ticks();
+        let mut full = Summary::new();
+        full.add(&fb_px[..], &fb_depth[..]);
+        let full = full.finish();
+
+        // Bands of 16 rows through one 320x16 buffer.
+        let mut band = Summary::new();
+        let mut band_insns = 0;
+        for y0 in (0..H).step_by(BAND) {
+            let Ok(fb) = Framebuffer::band(&mut band_px[..], W, W, H, y0, BAND) else {
+                fail("band")
+            };
+            let Ok(mut fb) = fb.with_depth(&mut band_depth[..]) else {
+                fail("band depth")
+            };
+            fb.clear(BLACK);
+            let t3 = ticks();
+            scenes.draw(scene, &mut fb);
+            band_insns += insns(t3, ticks());
+            band.add(&band_px[..], &band_depth[..]);
+        }
+        let band = band.finish();
+        hprintln!(
+            "scene={} crc32={:08X} covered={} insns={} clear_insns={} band16_insns={} band16_crc32={:08X}",
+            scene.name(),
+            full.crc,
+            full.covered,
+            insns(t1, t2),
+            insns(t0, t1),
+            band_insns,
+            band.crc,
+        );
+        if band != full {
+            fail("band16 frame differs from the full frame");
+        }
+    }
+    debug::exit(debug::EXIT_SUCCESS);
+    loop {}
+}
+
+fn fail(what: &str) -> ! {
+    hprintln!("error: {}", what);
+    debug::exit(debug::EXIT_FAILURE);
+    loop {}
+}
+
+#[exception]
+unsafe fn HardFault(_ef: &ExceptionFrame) -> ! {
+    hprintln!("HardFault");
+    debug::exit(debug::EXIT_FAILURE);
+    loop {}
+}
+
+#[panic_handler]
+fn panic(info: &core::panic::PanicInfo) -> ! {
+    hprintln!("panic: {}", info);
+    debug::exit(debug::EXIT_FAILURE);
+    loop {}
+}

@@ -1,0 +1,114 @@
+//! `sphere_floor`, the standard benchmark scene of `shared/bench/sphere_floor.md`,
+//! to the bit: a textured UV sphere over a checker floor receding to the horizon,
+//! 320 x 240 Rgb565 with a `u16` depth buffer.
+
+use embedded_graphics_core::pixelcolor::Rgb565;
+use fixel::{Camera, Cull, DrawOptions, Framebuffer, Interp, Mat4, MeshBuf, Shader, Stats, draw};
+
+/// Screen width.
+pub const WIDTH: usize = 320;
+/// Screen height.
+pub const HEIGHT: usize = 240;
+/// Texture side.
+pub const TEX: usize = 128;
+
+/// Raw Rgb565 of texel `(x, y)` (x the column, y the row).
+pub const fn texel_raw(x: u32, y: u32) -> u16 {
+    if ((x >> 4) ^ (y >> 4)) & 1 != 0 {
+        (0xF800 | ((x * 63 / 127) << 5)) as u16
+    } else {
+        (0x001F | ((y * 63 / 127) << 5)) as u16
+    }
+}
+
+const fn rgb565(raw: u16) -> Rgb565 {
+    Rgb565::new(
+        (raw >> 11) as u8,
+        ((raw >> 5) & 0x3F) as u8,
+        (raw & 0x1F) as u8,
+    )
+}
+
+/// The 128 x 128 texture, row-major, as `const` data.
+pub static TEXTURE: [Rgb565; TEX * TEX] = {
+    let mut t = [Rgb565::new(0, 0, 0); TEX * TEX];
+    let mut i = 0;
+    while i < TEX * TEX {
+        t[i] = rgb565(texel_raw((i % TEX) as u32, (i / TEX) as u32));
+        i += 1;
+    }
+    t
+};
+
+/// The scene's meshes, camera and model matrices.
+#[derive(Debug, Clone)]
+pub struct SphereFloor {
+    /// 9 x 9 vertex grid over [-20, 20]^2 at y = 0, uv = (i, j).
+    pub floor: MeshBuf<81, 128>,
+    /// 32 x 16 UV sphere, uv = (4 i / 32, 2 j / 16).
+    pub sphere: MeshBuf<561, 1024>,
+    /// Projection * view.
+    pub view_projection: Mat4,
+    /// Scale 1.6, then translate to (0, 1.2, 0).
+    pub sphere_model: Mat4,
+}
+
+impl Default for SphereFloor {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl SphereFloor {
+    /// Builds the scene exactly as specified.
+    pub fn new() -> SphereFloor {
+        let mut floor = MeshBuf::new();
+        // Capacities are exact, so these cannot fail.
+        let _ = floor.add_grid(8, 8, [-20.0, -20.0], [20.0, 20.0], 0.0, [8.0, 8.0]);
+        let mut sphere = MeshBuf::new();
+        let _ = sphere.add_uv_sphere(32, 16, [4.0, 2.0]);
+        let camera = Camera::look_at_perspective(
+            [0.0, 2.0, 6.0],
+            [0.0, 0.5, 0.0],
+            [0.0, 1.0, 0.0],
+            60.0,
+            WIDTH as f32 / HEIGHT as f32,
+            0.5,
+            100.0,
+        );
+        let view_projection = match camera {
+            Ok(c) => c.view_projection(),
+            Err(_) => Mat4::IDENTITY,
+        };
+        let sphere_model = Mat4::translate([0.0, 1.2, 0.0]).mul(&Mat4::scale([1.6, 1.6, 1.6]));
+        SphereFloor {
+            floor,
+            sphere,
+            view_projection,
+            sphere_model,
+        }
+    }
+
+    /// Draws the floor, then the sphere, back faces culled, into `fb`
+    /// (which the caller has cleared) with `shader` and `interp`.
+    pub fn draw<S: Shader<N, Color = Rgb565>, const N: usize>(
+        &self,
+        fb: &mut Framebuffer<'_, Rgb565>,
+        shader: &S,
+        interp: Interp,
+    ) -> Stats {
+        let opts = DrawOptions {
+            interp,
+            cull: Cull::Back,
+        };
+        let mut stats = Stats::default();
+        if let Ok(floor) = self.floor.mesh() {
+            stats += draw(fb, &floor, &self.view_projection, shader, &opts);
+        }
+        if let Ok(sphere) = self.sphere.mesh() {
+            let mvp = self.view_projection.mul(&self.sphere_model);
+            stats += draw(fb, &sphere, &mvp, shader, &opts);
+        }
+        stats
+    }
+}
