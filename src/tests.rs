@@ -221,7 +221,7 @@ fn huge_ground_quad_seen_from_just_above_renders() {
     for y in 0..h {
         for x in 0..w {
             let lit = px[y * w + x].luma() > 0;
-            if y >= h / 2 + 1 {
+            if y > h / 2 {
                 assert!(lit, "ground missing at ({x}, {y}), {st:?}");
             }
             if y < h / 2 - 1 {
@@ -308,8 +308,11 @@ fn nan_inf_and_degenerate_are_skipped() {
     assert!(Mesh::new(&[[f32::INFINITY, 0.0, 0.0]], &[]).is_err());
 }
 
+/// Positions, colours and triangles.
+type Tables = (Vec<[f32; 3]>, Vec<[u8; 3]>, Vec<[u16; 3]>);
+
 /// A scene with depth and colours to compare bands and full frames.
-fn colour_scene() -> (Vec<[f32; 3]>, Vec<[u8; 3]>, Vec<[u16; 3]>) {
+fn colour_scene() -> Tables {
     let mut rng = Rng(99);
     let mut pos = Vec::new();
     let mut col = Vec::new();
