@@ -590,19 +590,22 @@ pub(crate) fn modulation_varying(c: u8) -> i32 {
     ((u32::from(c) << MODULATION_FRAC_BITS) + 127) as i32 / 255
 }
 
-/// `round(tex * k)` per channel, `tex` 8.8, `k` in 1.15 (clamped to 0..=1).
+/// `round(tex * k)` per channel, `tex` 8.8 (the filtered colour before
+/// rounding), `k` in 1.15 (clamped to 0..=1): one rounding (conventions §5).
 #[inline(always)]
 pub(crate) fn modulate(tex: [u32; 3], k: [i32; 3]) -> Rgb888 {
     let m = |c: u32, k: i32| {
         let k = k.clamp(0, 1 << MODULATION_FRAC_BITS) as u32;
         let shift = FILTERED_FRAC_BITS + MODULATION_FRAC_BITS;
+        // c <= 255 * 256, k <= 2^15: the product fits in u32.
         ((c * k + (1 << (shift - 1))) >> shift).min(255) as u8
     };
     Rgb888::new(m(tex[0], k[0]), m(tex[1], k[1]), m(tex[2], k[2]))
 }
 
 /// A filtered texture times the interpolated per-vertex colour or
-/// irradiance `k` (conventions §5: `round(tex * k / 255)` per channel).
+/// irradiance `k` (conventions §5: `round(tex * k / 255)` per channel, `tex`
+/// the filtered colour before rounding).
 /// Varyings: `[s', t', kr, kg, kb]`, `s', t'` in [`TexelCoord`], `k` with
 /// [`MODULATION_FRAC_BITS`] (255 is 1.0).
 ///
