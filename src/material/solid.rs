@@ -42,11 +42,12 @@ fn phases(dir_w: &[f64; 3], p: [[f32; 3]; 3]) -> [i32; 3] {
     a.map(|a| {
         let r = (a - k) * 65536.0; // a - k rounds at most at 2^-53 |a|
         let r = floor_f64(r + 0.5);
-        if r < 2_147_483_647.0 {
-            r as i32
-        } else {
+        // Saturating; NaN (a NaN position) gives 0.
+        if r >= 2_147_483_647.0 {
             i32::MAX
-        } // NaN: 0
+        } else {
+            r as i32
+        }
     })
 }
 
