@@ -1,0 +1,42 @@
+//! The one error type of the simulator: a message for the user, printed on
+//! one line, and exit code 2.
+
+use std::fmt;
+use std::path::Path;
+
+/// A user-facing error: what was wrong and where (file, line or flag).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CliError(pub String);
+
+/// Result with a [`CliError`].
+pub type Result<T> = std::result::Result<T, CliError>;
+
+impl CliError {
+    /// An error with message `msg`.
+    pub fn new(msg: impl Into<String>) -> Self {
+        CliError(msg.into())
+    }
+
+    /// An error about the file at `path`.
+    pub fn file(path: &Path, msg: impl fmt::Display) -> Self {
+        CliError(format!("{}: {msg}", path.display()))
+    }
+
+    /// An error about line `line` (1-based) of the file at `path`.
+    pub fn line(path: &Path, line: usize, msg: impl fmt::Display) -> Self {
+        CliError(format!("{}:{line}: {msg}", path.display()))
+    }
+
+    /// An error about the command-line flag `flag` (e.g. `"--near"`).
+    pub fn flag(flag: &str, msg: impl fmt::Display) -> Self {
+        CliError(format!("{flag}: {msg}"))
+    }
+}
+
+impl fmt::Display for CliError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for CliError {}

@@ -1,0 +1,60 @@
+//! Drawing a frame the way firmware does: a small band buffer (or one the
+//! size of the screen), cleared, drawn into by the core, and flushed to an
+//! embedded-graphics `DrawTarget` with one `fill_contiguous` per band.
+
+use embedded_graphics_core::draw_target::DrawTarget;
+use embedded_graphics_core::pixelcolor::PixelColor;
+use fixel::target::DEPTH_FAR;
+use fixel::{Framebuffer, Stats};
+
+use crate::error::{CliError, Result};
+
+/// How a frame is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FrameSpec<C> {
+    /// Screen width.
+    pub width: usize,
+    /// Screen height.
+    pub height: usize,
+    /// Rows per band (the whole screen if `>= height`).
+    pub band: usize,
+    /// Whether a `u16` depth buffer is used.
+    pub depth: bool,
+    /// Background colour.
+    pub clear: C,
+}
+
+/// Draws one frame of `spec` to `display`: for each band, clears the band
+/// buffer (and depth), calls `draw` on it, flushes it. Returns the summed
+/// statistics.
+pub fn draw_frame<C, D>(
+    display: &mut D,
+    spec: &FrameSpec<C>,
+    mut draw: impl FnMut(&mut Framebuffer<'_, C>) -> Stats,
+) -> Result<Stats>
+where
+    C: PixelColor,
+    D: DrawTarget<Color = C>,
+    D::Error: std::fmt::Debug,
+{
+    let (w, h) = (spec.width, spec.height);
+    let band = spec.band.clamp(1, h.max(1));
+    let mut pixels = vec![spec.clear; w * band];
+    let mut depth = vec![DEPTH_FAR; if spec.depth { w * band } else { 0 }];
+    let mut stats = Stats::default();
+    let core = |e: fixel::Error| CliError::new(format!("cannot make the framebuffer: {e}"));
+    let mut y0 = 0;
+    while y0 < h {
+        let rows = band.min(h - y0);
+        let mut fb = Framebuffer::band(&mut pixels[..w * rows], w, w, h, y0, rows).map_err(core)?;
+        if spec.depth {
+            fb = fb.with_depth(&mut depth[..w * rows]).map_err(core)?;
+        }
+        fb.clear(spec.clear);
+        stats += draw(&mut fb);
+        fb.flush_to(display)
+            .map_err(|e| CliError::new(format!("display error: {e:?}")))?;
+        y0 += rows;
+    }
+    Ok(stats)
+}
