@@ -8,7 +8,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 /// Host simulator of fixel: demo pictures, OpenGL-compatible renders,
 /// baking models and images to const tables, and the scenes' CRCs.
 #[derive(Debug, Parser)]
-#[command(name = "fixel-sim", version, about)]
+#[command(name = "fixel-sim", version, about, args_override_self = true)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
