@@ -66,9 +66,13 @@ pub fn run(a: &BakeArgs) -> Result<()> {
     }
     match &a.out {
         Some(path) => files::write_atomic(path, |w| w.write_all(src.as_bytes())),
-        None => std::io::stdout()
-            .write_all(src.as_bytes())
-            .map_err(|e| CliError::new(format!("cannot write to standard output: {e}"))),
+        None => match std::io::stdout().lock().write_all(src.as_bytes()) {
+            Ok(()) => Ok(()),
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+            Err(e) => Err(CliError::new(format!(
+                "cannot write to standard output: {e}"
+            ))),
+        },
     }
 }
 

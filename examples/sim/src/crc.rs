@@ -11,7 +11,7 @@ use fixel::target::DEPTH_FAR;
 use fixel_scenes::frame::{self, HEIGHT, SCENES, Scene, Scenes, Summary, WIDTH};
 
 use crate::cli::CrcArgs;
-use crate::error::{CliError, Result};
+use crate::error::{CliError, Result, say};
 
 /// Runs `crc`.
 pub fn run(a: &CrcArgs) -> Result<()> {
@@ -27,7 +27,7 @@ pub fn run(a: &CrcArgs) -> Result<()> {
     };
     let all = Scenes::new();
     for scene in scenes {
-        println!("{}", line(&all, scene)?);
+        say(line(&all, scene)?)?;
     }
     Ok(())
 }

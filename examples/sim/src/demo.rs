@@ -27,7 +27,7 @@ use image::codecs::gif::{GifEncoder, Repeat};
 use image::{Delay, Frame, RgbaImage};
 
 use crate::cli::DemoArgs;
-use crate::error::{CliError, Result};
+use crate::error::{CliError, Result, say};
 use crate::files;
 use crate::frame::{FrameSpec, draw_frame};
 use crate::textures::{self, Table};
@@ -64,7 +64,10 @@ pub fn run(a: &DemoArgs) -> Result<()> {
     let (d, s, ms) = assets.comparison()?;
     save(&a.out, "affine_vs_perspective.png", &d, &s, ms)?;
     assets.gif(&a.out.join("cube.gif"))?;
-    println!("demo done in {:.2} s", started.elapsed().as_secs_f64());
+    say(format!(
+        "demo done in {:.2} s",
+        started.elapsed().as_secs_f64()
+    ))?;
     Ok(())
 }
 
@@ -111,14 +114,14 @@ fn save(
         size.height,
         img.as_image_buffer().as_raw(),
     )?;
-    println!(
+    say(format!(
         "wrote {:<36} {}x{}  {:>5} triangles  {:>6} pixels  render {ms:7.2} ms",
         path.display(),
         size.width,
         size.height,
         s.triangles,
         s.pixels
-    );
+    ))?;
     Ok(())
 }
 
@@ -430,11 +433,11 @@ impl Assets {
                 .map_err(std::io::Error::other)?;
             enc.encode_frames(frames).map_err(std::io::Error::other)
         })?;
-        println!(
+        say(format!(
             "wrote {:<36} {GIF_W}x{GIF_H}  {GIF_FRAMES} frames, render {:.2} ms per frame",
             path.display(),
             total / GIF_FRAMES as f64
-        );
+        ))?;
         Ok(())
     }
 }

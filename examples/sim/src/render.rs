@@ -16,7 +16,7 @@ use fixel::target::MAX_SCREEN;
 use fixel::{Camera, Cull, DrawOptions, Mat4, Mesh, Shader, Stats, draw};
 
 use crate::cli::{CullArg, FilterArg, FormatArg, OnOff, RenderArgs, WrapArg};
-use crate::error::{CliError, Result};
+use crate::error::{CliError, Result, say};
 use crate::files;
 use crate::frame::{FrameSpec, draw_frame};
 use crate::obj;
@@ -55,14 +55,14 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     };
     let ms = start.elapsed().as_secs_f64() * 1e3;
     files::write_png(&a.out, a.width as u32, a.height as u32, &png)?;
-    println!(
+    say(format!(
         "wrote {} ({}x{}, {} triangles, {} pixels, {ms:.2} ms)",
         a.out.display(),
         a.width,
         a.height,
         stats.triangles,
         stats.pixels
-    );
+    ))?;
     Ok(())
 }
 
