@@ -3,7 +3,7 @@
 //! `-h <= x, y, z <= h`.
 //!
 //! This stage is per vertex and uses `f32`. Only `+ - * /` and the crate's own
-//! [`fmath`](crate::fmath) functions are used (never std's), so the same input gives the same bits on
+//! [`fmath`](mod@crate::fmath) functions are used (never std's), so the same input gives the same bits on
 //! every target.
 
 use crate::fmath;

@@ -53,9 +53,13 @@ impl Planes {
         k[0] * p[0] + k[1] * p[1] + k[2] * p[2] + k[3] * p[3]
     }
 
-    /// Bit `i` set when `p` is outside plane `i` (or not a number).
+    /// Bit `i` set when `p` is outside plane `i`; [`NOT_FINITE`] (all bits)
+    /// when a coordinate is NaN or infinite.
     #[inline]
     pub fn outcode(&self, p: &[f32; 4]) -> u8 {
+        if p.iter().any(|c| !c.is_finite()) {
+            return NOT_FINITE;
+        }
         let mut code = 0;
         for i in 0..6 {
             // `!(d >= 0)` also catches NaN.
@@ -78,12 +82,24 @@ pub enum Clipped<const N: usize> {
     Polygon(Polygon<N>),
 }
 
+/// The outcode of a vertex with a NaN or infinite coordinate.
+pub const NOT_FINITE: u8 = 0xFF;
+
 /// Clips a triangle against `planes`.
 pub fn clip_triangle<const N: usize>(planes: &Planes, tri: &[ClipVertex<N>; 3]) -> Clipped<N> {
-    if tri.iter().flat_map(|v| v.pos).any(|c| !c.is_finite()) {
+    let codes = tri.each_ref().map(|v| planes.outcode(&v.pos));
+    clip_coded(planes, tri, codes)
+}
+
+/// Clips a triangle whose corners' outcodes ([`Planes::outcode`]) are known.
+pub fn clip_coded<const N: usize>(
+    planes: &Planes,
+    tri: &[ClipVertex<N>; 3],
+    codes: [u8; 3],
+) -> Clipped<N> {
+    if codes.contains(&NOT_FINITE) {
         return Clipped::Outside;
     }
-    let codes = tri.each_ref().map(|v| planes.outcode(&v.pos));
     if codes[0] & codes[1] & codes[2] != 0 {
         return Clipped::Outside;
     }

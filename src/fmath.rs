@@ -68,3 +68,45 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
         _ => (-c, s),
     }
 }
+
+/// `floor(x * 2^frac)` as an `i64`, exactly, from the bits of `x` (no float
+/// operation, so no soft-float call on FPU-less cores); saturates past
+/// `i64`, NaN gives 0. `frac` at most 62.
+///
+/// ```
+/// assert_eq!(fixel::fmath::floor_fixed(1.5, 4), 24);
+/// assert_eq!(fixel::fmath::floor_fixed(-0.3, 8), -77);
+/// assert_eq!(fixel::fmath::floor_fixed(f32::NAN, 8), 0);
+/// ```
+pub fn floor_fixed(x: f32, frac: u32) -> i64 {
+    let bits = x.to_bits();
+    let neg = bits >> 31 != 0;
+    let exp = ((bits >> 23) & 0xFF) as i32;
+    if exp == 0xFF {
+        return if bits & 0x7F_FFFF != 0 {
+            0
+        } else if neg {
+            i64::MIN
+        } else {
+            i64::MAX
+        };
+    }
+    let mant = i64::from(bits & 0x7F_FFFF) | if exp == 0 { 0 } else { 1 << 23 };
+    // |x| 2^frac = mant 2^e
+    let e = if exp == 0 { -149 } else { exp - 150 } + frac.min(62) as i32;
+    if e >= 0 {
+        if e > 39 || mant << e >= 1 << 62 {
+            return if neg { i64::MIN } else { i64::MAX };
+        }
+        let v = mant << e;
+        return if neg { -v } else { v };
+    }
+    let sh = (-e).min(63) as u32;
+    let whole = mant >> sh;
+    if neg {
+        let exact = whole << sh == mant;
+        -(whole + i64::from(!exact))
+    } else {
+        whole
+    }
+}

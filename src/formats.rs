@@ -6,6 +6,7 @@
 //! | [`Subpixel`] | `i32`, 24.8 | a window coordinate snapped to 1/256 pixel |
 //! | [`Bary`] | `i64`, 1.30 | a barycentric weight, `1 << 30` is one |
 //! | [`DepthQ`] | `i32`, 16.8 | depth in units of the `u16` buffer, 8 fractional bits |
+//! | [`DepthFine`] | `u32`, 16.16 | a pixel's depth as the spans step it |
 //! | [`PerspWeight`] | `u32`, 0.24 | `1/h` of a corner over the largest `1/h` of its triangle |
 //!
 //! Varyings have the formats their shader gives them (see [`crate::Shader`]).
@@ -26,6 +27,12 @@ pub const BARY_BITS: u32 = 30;
 pub type DepthQ = i32;
 /// Fractional bits of [`DepthQ`].
 pub const DEPTH_FRAC_BITS: u32 = 8;
+
+/// Depth of a pixel in `u16` buffer units with [`DEPTH_FINE_BITS`]
+/// fractional bits, as the span stage steps it (`z >> 16` is the stored depth).
+pub type DepthFine = u32;
+/// Fractional bits of [`DepthFine`].
+pub const DEPTH_FINE_BITS: u32 = 16;
 
 /// `1/h` of a corner relative to the largest `1/h` of its triangle, 0.24.
 pub type PerspWeight = u32;

@@ -1,8 +1,8 @@
 //! Draw calls: a mesh, a transform and a shader into a framebuffer, through
 //! the stages in order — vertex, clip, set-up, span, shade, target.
 
-use crate::clip::{ClipVertex, Clipped, Planes, clip_triangle};
-use crate::setup::{Cull, Skip, Triangle, Viewport, WinVertex, setup, to_window};
+use crate::clip::{ClipVertex, Clipped, Planes, clip_coded};
+use crate::setup::{Cull, PlaneValues, Skip, Triangle, Viewport, WinVertex, setup, to_window};
 use crate::span::{Interp, draw_row, rows};
 use crate::{Framebuffer, Mat4, Mesh, Shader};
 
@@ -30,7 +30,7 @@ pub struct Stats {
     pub degenerate: u32,
     /// Outside the screen or the band.
     pub offscreen: u32,
-    /// Pixels written (after the depth test).
+    /// Pixels rasterized: covered by a drawn triangle, before the depth test.
     pub pixels: u32,
 }
 
@@ -82,6 +82,19 @@ where
     }
 }
 
+/// Entries of the post-transform vertex cache (direct-mapped by index).
+const CACHE: usize = 64;
+
+/// A vertex after the vertex stage: clip position, outcode and, when it is
+/// inside every plane, its window position.
+#[derive(Clone, Copy)]
+struct Transformed {
+    index: u32,
+    pos: [f32; 4],
+    code: u8,
+    win: Option<WinVertex<0>>,
+}
+
 fn draw_mesh<S: Shader<N>, const N: usize, const DEPTH: bool>(
     fb: &mut Framebuffer<'_, S::Color>,
     mesh: &Mesh<'_>,
@@ -93,31 +106,67 @@ fn draw_mesh<S: Shader<N>, const N: usize, const DEPTH: bool>(
     let vp = Viewport::new(w, h);
     let planes = Planes::new(w, h);
     let mut stats = Stats::default();
+    // Each vertex of a mesh is shared by about six triangles: transform,
+    // classify and divide it once while it stays in this small cache.
+    let empty = Transformed {
+        index: u32::MAX,
+        pos: [0.0; 4],
+        code: 0,
+        win: None,
+    };
+    let mut cache = [empty; CACHE];
+    let positions = mesh.positions();
     for t in mesh.triangles() {
         stats.triangles += 1;
-        let corners = t.corners();
-        let var = shader.triangle(&corners);
-        let mut clip = [ClipVertex {
-            pos: [0.0; 4],
-            var: [0; N],
-        }; 3];
-        for k in 0..3 {
-            clip[k] = ClipVertex {
-                pos: mvp.transform(corners[k].position),
-                var: var[k],
-            };
-        }
-        match clip_triangle(&planes, &clip) {
-            Clipped::Outside => stats.clipped_away += 1,
-            Clipped::Inside => {
-                let win = [0, 1, 2].map(|k| to_window(&clip[k], &vp));
-                match win {
-                    [Some(a), Some(b), Some(c)] => {
-                        piece::<S, N, DEPTH>(fb, [&a, &b, &c], &vp, shader, opts, &mut stats)
-                    }
-                    _ => stats.clipped_away += 1,
-                }
+        let idx = t.indices();
+        let tv = idx.map(|i| {
+            let slot = &mut cache[usize::from(i) % CACHE];
+            if slot.index != u32::from(i) {
+                let pos = mvp.transform(positions.get(usize::from(i)).copied().unwrap_or_default());
+                let code = planes.outcode(&pos);
+                let win = if code == 0 {
+                    to_window(&ClipVertex { pos, var: [] }, &vp)
+                } else {
+                    None
+                };
+                *slot = Transformed {
+                    index: u32::from(i),
+                    pos,
+                    code,
+                    win,
+                };
             }
+            *slot
+        });
+        let codes = tv.map(|v| v.code);
+        if codes[0] & codes[1] & codes[2] != 0 {
+            stats.clipped_away += 1;
+            continue;
+        }
+        let var = if N == 0 {
+            [[0; N]; 3]
+        } else {
+            shader.triangle(&t.corners())
+        };
+        if let [Some(a), Some(b), Some(c)] = tv.map(|v| v.win) {
+            let with = |v: WinVertex<0>, var: [i32; N]| WinVertex {
+                x: v.x,
+                y: v.y,
+                z: v.z,
+                inv_h: v.inv_h,
+                var,
+            };
+            let (a, b, c) = (with(a, var[0]), with(b, var[1]), with(c, var[2]));
+            piece::<S, N, DEPTH>(fb, [&a, &b, &c], &vp, shader, opts, &mut stats);
+            continue;
+        }
+        let clip = [0, 1, 2].map(|k| ClipVertex {
+            pos: tv[k].pos,
+            var: var[k],
+        });
+        match clip_coded(&planes, &clip, codes) {
+            Clipped::Outside => stats.clipped_away += 1,
+            Clipped::Inside => stats.clipped_away += 1, // inside but not divisible: h is 0 or huge
             Clipped::Polygon(poly) => {
                 let mut win: heapless::Vec<WinVertex<N>, 9> = heapless::Vec::new();
                 for v in &poly {
@@ -157,7 +206,8 @@ fn piece<S: Shader<N>, const N: usize, const DEPTH: bool>(
     opts: &DrawOptions,
     stats: &mut Stats,
 ) {
-    match setup(v, opts.cull, opts.interp != Interp::Affine, vp) {
+    let band = (fb.y0() as i32, (fb.y0() + fb.rows()) as i32 - 1);
+    match setup(v, opts.cull, opts.interp != Interp::Affine, vp, band) {
         Ok(tri) => {
             stats.rasterized += 1;
             stats.pixels += raster::<S, N, DEPTH>(fb, &tri, shader, opts.interp);
@@ -178,7 +228,17 @@ pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool>(
     let y0 = fb.y0() as i32;
     let y1 = y0 + fb.rows() as i32 - 1;
     let mut written = 0;
+    // Plane values at the first pixel of the previous row drawn.
+    let mut at: Option<(i32, i32, PlaneValues<N>)> = None;
     for (py, xl, xr) in rows(tri, y0, y1) {
+        let start = match at {
+            Some((px0, py0, mut p)) => {
+                tri.advance(&mut p, i64::from(xl - px0), i64::from(py - py0));
+                p
+            }
+            None => tri.planes_at(xl, py),
+        };
+        at = Some((xl, py, start));
         let Some((row, depth)) = fb.row_mut((py - y0) as usize) else {
             continue;
         };
@@ -190,7 +250,7 @@ pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool>(
             Some(d) if DEPTH => d.get_mut(a..b).unwrap_or_default(),
             _ => &mut [],
         };
-        written += draw_row::<S, N, DEPTH>(tri, shader, interp, py, xl, xr, pixels, depth);
+        written += draw_row::<S, N, DEPTH>(tri, shader, interp, &start, pixels, depth);
     }
     written
 }

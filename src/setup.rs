@@ -17,7 +17,8 @@
 use crate::clip::ClipVertex;
 use crate::fmath;
 use crate::formats::{
-    DEPTH_FRAC_BITS, DepthQ, PERSP_BITS, Recip, SUBPIXEL_ONE, Subpixel, recip_norm,
+    DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, DepthQ, PERSP_BITS, Recip, SUBPIXEL_ONE, Subpixel,
+    recip_norm,
 };
 
 /// Largest window coordinate (in [`Subpixel`] units) the set-up accepts.
@@ -189,6 +190,9 @@ struct AreaRecip(Recip);
 
 impl AreaRecip {
     fn div(&self, n: i128) -> i64 {
+        if let Ok(n64) = i64::try_from(n) {
+            return self.div64(n64);
+        }
         let mag = n.unsigned_abs();
         // Keep the top 64 bits of |n| so the product fits 128 bits.
         let bits = 128 - mag.leading_zeros();
@@ -202,6 +206,29 @@ impl AreaRecip {
             p << (drop - shift).min(127)
         };
         let q = q.min(i64::MAX as u128) as i64;
+        if n < 0 { -q } else { q }
+    }
+}
+
+impl AreaRecip {
+    /// `n / 2A` for an `i64` numerator: a 64 x 32 bit product in two
+    /// 32 x 32 multiplies.
+    #[inline]
+    fn div64(&self, n: i64) -> i64 {
+        let mag = n.unsigned_abs();
+        let m = u64::from(self.0.mant);
+        let lo = (mag & 0xFFFF_FFFF) * m;
+        let hi = (mag >> 32) * m; // product = hi 2^32 + lo, < 2^96
+        let shift = self.0.shift;
+        let q = if shift >= 32 {
+            let top = hi + (lo >> 32); // product >> 32
+            let s = shift - 32;
+            if s >= 64 { 0 } else { top >> s }
+        } else {
+            // shift < 32 only for 2A < 1, which does not happen; keep it total.
+            (hi << (32 - shift)).saturating_add(lo >> shift)
+        };
+        let q = q.min(i64::MAX as u64) as i64;
         if n < 0 { -q } else { q }
     }
 }
@@ -225,15 +252,27 @@ pub struct Triangle<const N: usize> {
     z: Plane,
     /// Varyings at corner 0.
     var0: [i32; N],
+    /// Screen-space change per pixel to the right of the varyings (exact
+    /// for affine interpolation) and of the depth (always affine).
+    pub linear: Linear<N>,
 }
 
-/// Values at one pixel: varyings and depth (16.8, rounding offset included).
+/// Per-pixel steps along a row of a screen-linear interpolation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Linear<const N: usize> {
+    /// Varyings' change per pixel (valid when the triangle was set up affine).
+    pub dv: [i32; N],
+    /// Depth's change per pixel, in [`DepthFine`] units.
+    pub dz: i32,
+}
+
+/// Values at one pixel: varyings and depth (rounding offset included).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Sample<const N: usize> {
     /// The shader's varyings.
     pub var: [i32; N],
-    /// Depth in 16.8, so `z >> 8` is the rounded `u16` depth.
-    pub z: DepthQ,
+    /// Depth, so `z >> 16` is the rounded `u16` depth.
+    pub z: DepthFine,
 }
 
 /// The planes of a triangle evaluated at one pixel, ready to step right.
@@ -246,12 +285,29 @@ pub struct PlaneValues<const N: usize> {
 
 /// Sets up one triangle. `v` in the order the mesh gives it; `perspective`
 /// false gives screen-space (affine) interpolation.
+/// `band` is the range of screen rows being drawn: a triangle outside it is
+/// skipped before anything else is computed.
 pub fn setup<const N: usize>(
     v: [&WinVertex<N>; 3],
     cull: Cull,
     perspective: bool,
     vp: &Viewport,
+    band: (i32, i32),
 ) -> Result<Triangle<N>, Skip> {
+    let extent = |a: [i32; 3]| (a[0].min(a[1]).min(a[2]), a[0].max(a[1]).max(a[2]));
+    let one = SUBPIXEL_ONE;
+    let half = one / 2;
+    // Pixel centres 256 p + 128 inside [min, max]: p in ceil((min-128)/256) ..= floor((max-128)/256).
+    let span = |lo: i32, hi: i32, first: i32, last: i32| {
+        let a = (lo - half + one - 1).div_euclid(one).max(first);
+        let b = (hi - half).div_euclid(one).min(last);
+        (a, b)
+    };
+    let (y_lo, y_hi) = extent([v[0].y, v[1].y, v[2].y]);
+    let rows = span(y_lo, y_hi, 0, vp.height - 1);
+    if rows.0 > rows.1 || rows.1 < band.0 || rows.0 > band.1 {
+        return Err(Skip::Offscreen);
+    }
     let cross = |a: &WinVertex<N>, b: &WinVertex<N>, c: &WinVertex<N>| {
         (i64::from(b.x) - i64::from(a.x)) * (i64::from(c.y) - i64::from(a.y))
             - (i64::from(c.x) - i64::from(a.x)) * (i64::from(b.y) - i64::from(a.y))
@@ -269,21 +325,9 @@ pub fn setup<const N: usize>(
         core::mem::swap(&mut v1, &mut v2);
         area2 = -area2;
     }
-    let one = SUBPIXEL_ONE;
-    let half = one / 2;
-    // Pixel centres 256 p + 128 inside [min, max]: p in ceil((min-128)/256) ..= floor((max-128)/256).
-    let span = |lo: i32, hi: i32, n: i32| {
-        let first = (lo - half + one - 1).div_euclid(one).max(0);
-        let last = (hi - half).div_euclid(one).min(n - 1);
-        (first, last)
-    };
-    let xs = [v0.x, v1.x, v2.x];
-    let ys = [v0.y, v1.y, v2.y];
-    let extent = |a: [i32; 3]| (a[0].min(a[1]).min(a[2]), a[0].max(a[1]).max(a[2]));
-    let ((x_lo, x_hi), (y_lo, y_hi)) = (extent(xs), extent(ys));
-    let cols = span(x_lo, x_hi, vp.width);
-    let rows = span(y_lo, y_hi, vp.height);
-    if cols.0 > cols.1 || rows.0 > rows.1 {
+    let (x_lo, x_hi) = extent([v0.x, v1.x, v2.x]);
+    let cols = span(x_lo, x_hi, 0, vp.width - 1);
+    if cols.0 > cols.1 {
         return Err(Skip::Offscreen);
     }
     let edges = [
@@ -337,6 +381,16 @@ pub fn setup<const N: usize>(
         i128::from(v1.z - v0.z) << Z_BITS,
         i128::from(v2.z - v0.z) << Z_BITS,
     );
+    // Affine steps: with q = 1 (2^62), a - a_0 = m >> 30.
+    let fine = Z_BITS + DEPTH_FRAC_BITS - DEPTH_FINE_BITS;
+    let round = |v: i64, bits: u32| {
+        (v.wrapping_add(1 << (bits - 1)) >> bits).clamp(i64::from(i32::MIN), i64::from(i32::MAX))
+            as i32
+    };
+    let linear = Linear {
+        dv: m.map(|p| round(p.step_x(), M_BITS)),
+        dz: round(z.step_x(), fine),
+    };
     Ok(Triangle {
         edges,
         rows,
@@ -346,6 +400,7 @@ pub fn setup<const N: usize>(
         m,
         z,
         var0: v0.var,
+        linear,
     })
 }
 
@@ -353,9 +408,11 @@ impl<const N: usize> Triangle<N> {
     /// The planes at the centre of pixel `(px, py)`.
     #[inline(always)]
     pub fn planes_at(&self, px: i32, py: i32) -> PlaneValues<N> {
-        let one = i64::from(SUBPIXEL_ONE);
-        let ox = i64::from(px) * one + one / 2 - self.origin.0;
-        let oy = i64::from(py) * one + one / 2 - self.origin.1;
+        // Pixel centres and corner 0 are within 2^23 subpixels: offsets fit i32.
+        let ox =
+            i64::from((px * SUBPIXEL_ONE + SUBPIXEL_ONE / 2).wrapping_sub(self.origin.0 as i32));
+        let oy =
+            i64::from((py * SUBPIXEL_ONE + SUBPIXEL_ONE / 2).wrapping_sub(self.origin.1 as i32));
         let mut m = [0i64; N];
         for k in 0..N {
             m[k] = self.m[k].at(ox, oy);
@@ -365,6 +422,22 @@ impl<const N: usize> Triangle<N> {
             m,
             z: self.z.at(ox, oy),
         }
+    }
+
+    /// Moves plane values `p` by `dx` pixels right and `dy` rows down
+    /// (exact: the same bits as evaluating at the new pixel).
+    #[inline(always)]
+    pub fn advance(&self, p: &mut PlaneValues<N>, dx: i64, dy: i64) {
+        let one = i64::from(SUBPIXEL_ONE);
+        let mv = |v: i64, pl: &Plane| {
+            v.wrapping_add(pl.gx.wrapping_mul(dx * one))
+                .wrapping_add(pl.gy.wrapping_mul(dy * one))
+        };
+        p.q = mv(p.q, &self.q);
+        for k in 0..N {
+            p.m[k] = mv(p.m[k], &self.m[k]);
+        }
+        p.z = mv(p.z, &self.z);
     }
 
     /// The planes' change over `n` pixels to the right.
@@ -385,7 +458,8 @@ impl<const N: usize> Triangle<N> {
     /// `a = a_0 + m / q`, by a normalised reciprocal (no divide instruction).
     #[inline(always)]
     pub fn resolve(&self, p: &PlaneValues<N>) -> Sample<N> {
-        let z = (p.z >> Z_BITS).clamp(0, 65535 << DEPTH_FRAC_BITS) as i32;
+        let fine = Z_BITS + DEPTH_FRAC_BITS - DEPTH_FINE_BITS;
+        let z = (p.z >> fine).clamp(0, i64::from(u32::MAX)) as u32;
         let mut var = self.var0;
         if N > 0 {
             let q = p.q.max(1);

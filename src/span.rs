@@ -10,8 +10,8 @@
 //! put together equal the full frame bit for bit.
 
 use crate::Shader;
-use crate::formats::{DEPTH_FRAC_BITS, Recip};
-use crate::setup::{Edge, Sample, Triangle};
+use crate::formats::DEPTH_FINE_BITS;
+use crate::setup::{Edge, PlaneValues, Sample, Triangle};
 
 /// How attributes are interpolated along a row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -42,13 +42,21 @@ struct FloorDda {
 }
 
 impl FloorDda {
+    /// `floor(value / den)` and its remainder, stepping by `step` per row.
+    /// `value`, `step` and `den` are multiples of 256 in the step and
+    /// divisor (edge coefficients), so the division runs on them over 256:
+    /// `floor(v / 256d) = floor(floor(v / 256) / d)`, which nearly always
+    /// fits a 32-bit divide.
     fn new(value: i64, step: i64, den: i64) -> FloorDda {
+        let (value, step, den) = (value >> 8, step >> 8, den >> 8);
+        let (q, r) = floor_divmod(value, den);
+        let (step_q, step_r) = floor_divmod(step, den);
         FloorDda {
-            q: value.div_euclid(den),
-            r: value.rem_euclid(den),
+            q,
+            r,
             den,
-            step_q: step.div_euclid(den),
-            step_r: step.rem_euclid(den),
+            step_q,
+            step_r,
         }
     }
 
@@ -61,6 +69,17 @@ impl FloorDda {
             self.q += 1;
         }
     }
+}
+
+/// `(floor(n / d), n mod d)` for `d > 0`, with a 32-bit divide when the
+/// operands fit (a single instruction on Cortex-M3 and up).
+#[inline]
+fn floor_divmod(n: i64, d: i64) -> (i64, i64) {
+    let q = match (i32::try_from(n), i32::try_from(d)) {
+        (Ok(n32), Ok(d32)) => i64::from(n32.div_euclid(d32)),
+        _ => n.div_euclid(d),
+    };
+    (q, n - q * d)
 }
 
 /// What one edge says about a row.
@@ -137,51 +156,57 @@ pub fn rows<const N: usize>(
     })
 }
 
-/// Step per pixel from `a` to `b` over `len >= 1` pixels, rounded toward zero.
+/// `floor(2^32 / n)` for `n` in `2..32` (entry 0 and 1 unused).
+const RECIP_SMALL: [u32; 32] = {
+    let mut t = [0u32; 32];
+    let mut n = 2;
+    while n < 32 {
+        t[n] = ((1u64 << 32) / n as u64) as u32;
+        n += 1;
+    }
+    t
+};
+
+/// Step per pixel from `a` to `b` over `2^shift` pixels, or over `n < 32`
+/// pixels when `n > 0`, rounded toward zero so the steps never overshoot `b`.
 #[inline(always)]
-fn step(a: i32, b: i32, shift: u32, recip: Option<Recip>) -> i32 {
+fn step(a: i32, b: i32, shift: u32, n: usize) -> i32 {
     let d = i64::from(b) - i64::from(a);
-    let mag = d.unsigned_abs().min(u64::from(u32::MAX)) as u32;
-    let s = match recip {
-        None => u64::from(mag) >> shift,
-        Some(r) => r.apply(mag),
+    let mag = d.unsigned_abs().min(u64::from(u32::MAX));
+    let s = if n > 1 {
+        (mag * u64::from(RECIP_SMALL[n % 32])) >> 32
+    } else {
+        mag >> shift
     };
     let s = s.min(i32::MAX as u64) as i32;
     if d < 0 { -s } else { s }
 }
 
-/// Draws pixels `x_first ..= x_last` of row `py` into `pixels` / `depth`
-/// (slices of exactly that span). Returns the number of pixels written.
-#[allow(clippy::too_many_arguments)]
+/// Draws the span of `pixels` / `depth` (slices of exactly that span), whose
+/// first pixel has plane values `start`. Returns the number of pixels rasterized.
 #[inline]
 pub fn draw_row<S, const N: usize, const DEPTH: bool>(
     tri: &Triangle<N>,
     shader: &S,
     interp: Interp,
-    py: i32,
-    x_first: i32,
-    x_last: i32,
+    start: &PlaneValues<N>,
     pixels: &mut [S::Color],
     depth: &mut [u16],
 ) -> u32
 where
     S: Shader<N>,
 {
-    match interp {
-        Interp::Perspective => per_pixel::<S, N, DEPTH>(tri, shader, py, x_first, pixels, depth),
+    let log2 = match interp {
+        Interp::Perspective => return per_pixel::<S, N, DEPTH>(tri, shader, start, pixels, depth),
         Interp::Affine => {
-            segments::<S, N, DEPTH, false>(tri, shader, 0, py, x_first, x_last, pixels, depth)
+            let a = tri.resolve(start);
+            return fill::<S, N, DEPTH>(shader, pixels, depth, a, tri.linear.dv, tri.linear.dz);
         }
-        Interp::Span8 => {
-            segments::<S, N, DEPTH, true>(tri, shader, 3, py, x_first, x_last, pixels, depth)
-        }
-        Interp::Span16 => {
-            segments::<S, N, DEPTH, true>(tri, shader, 4, py, x_first, x_last, pixels, depth)
-        }
-        Interp::Span32 => {
-            segments::<S, N, DEPTH, true>(tri, shader, 5, py, x_first, x_last, pixels, depth)
-        }
-    }
+        Interp::Span8 => 3,
+        Interp::Span16 => 4,
+        Interp::Span32 => 5,
+    };
+    segments::<S, N, DEPTH>(tri, shader, log2, start, pixels, depth)
 }
 
 /// Exact perspective at every pixel: the planes step right by exact
@@ -190,79 +215,66 @@ where
 fn per_pixel<S: Shader<N>, const N: usize, const DEPTH: bool>(
     tri: &Triangle<N>,
     shader: &S,
-    py: i32,
-    x_first: i32,
+    start: &PlaneValues<N>,
     pixels: &mut [S::Color],
     depth: &mut [u16],
 ) -> u32 {
-    let mut p = tri.planes_at(x_first, py);
+    let mut p = *start;
     let d = tri.steps(1);
     if DEPTH {
-        let mut n = 0;
         for (px, z) in pixels.iter_mut().zip(depth.iter_mut()) {
             let s = tri.resolve(&p);
-            let sz = (s.z >> DEPTH_FRAC_BITS) as u16;
+            let sz = (s.z >> DEPTH_FINE_BITS) as u16;
             if sz < *z {
                 *z = sz;
                 *px = shader.shade(&s.var);
-                n += 1;
             }
             p.add(&d);
         }
-        n
     } else {
         for px in pixels.iter_mut() {
             *px = shader.shade(&tri.resolve(&p).var);
             p.add(&d);
         }
-        pixels.len() as u32
     }
+    pixels.len() as u32
 }
 
-/// Exact values at the endpoints of segments of `1 << log2` pixels (the whole
-/// row if `!SPANS`, for a triangle set up affine), linear in between.
-#[allow(clippy::too_many_arguments)]
+/// Exact values at the endpoints of segments of `1 << log2` pixels and at
+/// the row's last pixel, linear in between.
 #[inline]
-fn segments<S: Shader<N>, const N: usize, const DEPTH: bool, const SPANS: bool>(
+fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
     tri: &Triangle<N>,
     shader: &S,
     log2: u32,
-    py: i32,
-    x_first: i32,
-    x_last: i32,
+    start: &PlaneValues<N>,
     pixels: &mut [S::Color],
     depth: &mut [u16],
 ) -> u32 {
-    let len_all = (x_last - x_first + 1) as usize;
-    let seg = if SPANS { 1usize << log2 } else { len_all };
+    let len_all = pixels.len();
+    let seg = 1usize << log2;
     let mut written = 0;
-    let mut x = x_first;
-    let mut p = tri.planes_at(x, py);
+    let mut p = *start;
     let d = tri.steps(seg as i64);
     let mut a: Sample<N> = tri.resolve(&p);
     let mut start = 0usize;
     while start < len_all {
         let len = seg.min(len_all - start);
-        let next = x + len as i32;
-        // Only a whole segment (always 1 << log2 pixels) ends before the row does.
-        let (b, shift, recip) = if next <= x_last {
+        // A whole segment ends at the next one's first pixel; the last
+        // (partial) one at the row's last pixel, `len - 1` steps away.
+        let (b, n) = if start + seg < len_all {
             p.add(&d);
-            (tri.resolve(&p), log2, None)
+            (tri.resolve(&p), 0)
         } else if len > 1 {
-            let r = Recip::new(len as u64 - 1);
-            (tri.sample(x_last, py), 0, Some(r))
+            tri.advance(&mut p, len as i64 - 1, 0);
+            (tri.resolve(&p), len - 1)
         } else {
-            (a, 0, None)
+            (a, 0)
         };
         let mut dv = [0i32; N];
         for k in 0..N {
-            dv[k] = step(a.var[k], b.var[k], shift, recip);
+            dv[k] = step(a.var[k], b.var[k], log2, n);
         }
-        let dz = if DEPTH {
-            step(a.z, b.z, shift, recip)
-        } else {
-            0
-        };
         let end = start + len;
         let d: &mut [u16] = if DEPTH {
             depth.get_mut(start..end).unwrap_or_default()
@@ -270,16 +282,16 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool, const SPANS: bool>(
             &mut []
         };
         if let Some(p) = pixels.get_mut(start..end) {
-            written += fill::<S, N, DEPTH>(shader, p, d, a, dv, dz);
+            written += fill::<S, N, DEPTH>(shader, p, d, a, dv, tri.linear.dz);
         }
         a = b;
-        x = next;
         start = end;
     }
     written
 }
 
 /// The hot loop: shade `pixels` from `s`, stepping by `dv` and `dz`.
+/// Returns the number of pixels rasterized (before the depth test).
 #[inline(always)]
 fn fill<S: Shader<N>, const N: usize, const DEPTH: bool>(
     shader: &S,
@@ -290,20 +302,17 @@ fn fill<S: Shader<N>, const N: usize, const DEPTH: bool>(
     dz: i32,
 ) -> u32 {
     if DEPTH {
-        let mut n = 0;
         for (p, d) in pixels.iter_mut().zip(depth.iter_mut()) {
-            let z = (s.z >> DEPTH_FRAC_BITS) as u16;
+            let z = (s.z >> DEPTH_FINE_BITS) as u16;
             if z < *d {
                 *d = z;
                 *p = shader.shade(&s.var);
-                n += 1;
             }
             for k in 0..N {
                 s.var[k] = s.var[k].wrapping_add(dv[k]);
             }
-            s.z = s.z.wrapping_add(dz);
+            s.z = s.z.wrapping_add(dz as u32);
         }
-        n
     } else {
         for p in pixels.iter_mut() {
             *p = shader.shade(&s.var);
@@ -311,6 +320,6 @@ fn fill<S: Shader<N>, const N: usize, const DEPTH: bool>(
                 s.var[k] = s.var[k].wrapping_add(dv[k]);
             }
         }
-        pixels.len() as u32
     }
+    pixels.len() as u32
 }

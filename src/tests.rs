@@ -290,7 +290,9 @@ fn nan_inf_and_degenerate_are_skipped() {
         &Flat(Gray8::WHITE),
         &DrawOptions::default(),
     );
-    assert_eq!((st.degenerate, st.pixels), (2, 0));
+    // Zero height: skipped before set-up (no pixel row inside), never drawn.
+    assert_eq!((st.rasterized, st.pixels), (0, 0));
+    assert_eq!(st.degenerate + st.offscreen, 2);
     // A matrix that overflows f32 gives infinities: skipped, nothing written.
     let mut m = pixel_mvp(w, h);
     m.cols[0][0] = f32::MAX;
@@ -578,6 +580,32 @@ fn writes_stay_inside_the_stride_padding() {
     for y in 0..h {
         for x in w..stride {
             assert_eq!(px[y * stride + x], Gray8::new(7));
+        }
+    }
+}
+
+#[test]
+fn floor_fixed_matches_f64() {
+    let mut rng = Rng(5);
+    for i in 0..20000 {
+        let x = match i % 4 {
+            0 => rng.f(-1.0, 1.0),
+            1 => rng.f(-70000.0, 70000.0),
+            2 => rng.f(-1e-6, 1e-6),
+            _ => f32::from_bits(rng.next() as u32),
+        };
+        for frac in [0u32, 8, 12, 24, 32] {
+            let got = fmath::floor_fixed(x, frac);
+            let want = (f64::from(x) * 2f64.powi(frac as i32)).floor();
+            let want = if want.is_nan() {
+                0
+            } else {
+                want.clamp(i64::MIN as f64, i64::MAX as f64) as i64
+            };
+            assert!(
+                got == want || want.abs() >= 1 << 62,
+                "{x:e} {frac}: {got} vs {want}"
+            );
         }
     }
 }

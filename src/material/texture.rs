@@ -154,10 +154,9 @@ impl<'a, C: Copy> Texture<'a, C> {
         self.texels.get(y * self.width() + x).copied()
     }
 
-    /// Texel `(x, y)` for wrapped indices (`x < width`, `y < height`).
+    /// Texel at table index `i` (row-major), the fallback texel past the end.
     #[inline(always)]
-    fn at(&self, x: u32, y: u32) -> C {
-        let i = y as usize * self.width as usize + x as usize;
+    fn at_index(&self, i: usize) -> C {
         self.texels.get(i).copied().unwrap_or(self.fallback)
     }
 }
@@ -303,7 +302,7 @@ impl Axis {
 /// for `|x| < 2^31`; saturates past that, NaN is 0).
 #[inline]
 pub(crate) fn to_q32(x: f32) -> i64 {
-    crate::fmath::floor(x * 4_294_967_296.0) as i64
+    crate::fmath::floor_fixed(x, 32)
 }
 
 /// A filter: how texels around a point are weighted.
@@ -384,6 +383,10 @@ pub struct Sampler<'a, C> {
     u: Axis,
     v: Axis,
     origin: Origin,
+    /// Power-of-two table with repeat on both axes: `(log2 width, log2 height)`.
+    /// Decided when the sampler is made; the per-pixel code then masks and
+    /// shifts instead of dispatching on the wrap mode.
+    pow2_repeat: Option<(u32, u32)>,
 }
 
 impl<'a, C: Texel> Sampler<'a, C> {
@@ -394,15 +397,34 @@ impl<'a, C: Texel> Sampler<'a, C> {
             u: Axis::new(texture.width, Wrap::Repeat),
             v: Axis::new(texture.height, Wrap::Repeat),
             origin: Origin::Centre,
+            pow2_repeat: None,
         }
+        .wrap(Wrap::Repeat, Wrap::Repeat)
     }
 
     /// The same with wraps `u` (horizontal) and `v` (vertical).
     pub fn wrap(self, u: Wrap, v: Wrap) -> Self {
+        let t = self.texture;
+        let pow2_repeat = (u == Wrap::Repeat && v == Wrap::Repeat && t.is_pow2())
+            .then(|| (t.width.trailing_zeros(), t.height.trailing_zeros()));
         Sampler {
-            u: Axis::new(self.texture.width, u),
-            v: Axis::new(self.texture.height, v),
+            u: Axis::new(t.width, u),
+            v: Axis::new(t.height, v),
+            pow2_repeat,
             ..self
+        }
+    }
+
+    /// Table index of texel `(i, j)` (any integers), wrapped.
+    #[inline(always)]
+    fn index(&self, i: i32, j: i32) -> usize {
+        match self.pow2_repeat {
+            Some((lw, lh)) => {
+                let x = i as u32 & ((1 << lw) - 1);
+                let y = j as u32 & ((1 << lh) - 1);
+                ((y << lw) | x) as usize
+            }
+            None => self.v.wrap(j) as usize * self.texture.width as usize + self.u.wrap(i) as usize,
         }
     }
 
@@ -447,9 +469,8 @@ impl<'a, C: Texel> Sampler<'a, C> {
     #[inline(always)]
     pub fn nearest(&self, s: TexelCoord, t: TexelCoord) -> C {
         let (s, t) = (s.to_bits(), t.to_bits());
-        let x = self.u.wrap(s >> TEXEL_FRAC_BITS);
-        let y = self.v.wrap(t >> TEXEL_FRAC_BITS);
-        self.texture.at(x, y)
+        self.texture
+            .at_index(self.index(s >> TEXEL_FRAC_BITS, t >> TEXEL_FRAC_BITS))
     }
 
     /// Filter `F` at varyings `(s', t')`: 8.8 channels (`0..=65280`).
@@ -465,11 +486,26 @@ impl<'a, C: Texel> Sampler<'a, C> {
         let (i, j) = (s >> TEXEL_FRAC_BITS, t >> TEXEL_FRAC_BITS);
         let fw = F::weight((s & FRAC_MASK) as u32);
         let gw = F::weight((t & FRAC_MASK) as u32);
-        let (x0, x1) = (self.u.wrap(i), self.u.wrap(i + 1));
-        let (y0, y1) = (self.v.wrap(j), self.v.wrap(j + 1));
+        // The four indices: rows y0, y1 and columns x0, x1, wrapped once each.
+        let (x0, x1, y0, y1) = match self.pow2_repeat {
+            Some((lw, lh)) => {
+                let (mw, mh) = ((1u32 << lw) - 1, (1u32 << lh) - 1);
+                let (y0, y1) = ((j as u32 & mh) << lw, ((j + 1) as u32 & mh) << lw);
+                (i as u32 & mw, (i + 1) as u32 & mw, y0, y1)
+            }
+            None => {
+                let w = self.texture.width;
+                (
+                    self.u.wrap(i),
+                    self.u.wrap(i + 1),
+                    self.v.wrap(j) * w,
+                    self.v.wrap(j + 1) * w,
+                )
+            }
+        };
         let tex = &self.texture;
-        let (c00, c10) = (tex.at(x0, y0).rgb(), tex.at(x1, y0).rgb());
-        let (c01, c11) = (tex.at(x0, y1).rgb(), tex.at(x1, y1).rgb());
+        let at = |x: u32, y: u32| tex.at_index((y + x) as usize).rgb();
+        let (c00, c10, c01, c11) = (at(x0, y0), at(x1, y0), at(x0, y1), at(x1, y1));
         core::array::from_fn(|k| {
             let top = lerp(c00[k].into(), c10[k].into(), fw);
             let bottom = lerp(c01[k].into(), c11[k].into(), fw);
