@@ -7,6 +7,7 @@
 #![allow(clippy::needless_range_loop)]
 //! fixel: texture-mapped triangle meshes in fixed point, for microcontrollers.
 
+pub mod bins;
 pub mod builder;
 pub mod camera;
 pub mod clip;
@@ -20,10 +21,12 @@ pub mod setup;
 pub mod shader;
 pub mod span;
 pub mod target;
+pub mod vertex;
 
 #[cfg(test)]
 mod tests;
 
+pub use bins::{Bins, draw_binned};
 pub use builder::MeshBuf;
 pub use camera::{Camera, Mat4};
 pub use error::Error;

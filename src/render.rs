@@ -1,9 +1,10 @@
 //! Draw calls: a mesh, a transform and a shader into a framebuffer, through
 //! the stages in order — vertex, clip, set-up, span, shade, target.
 
-use crate::clip::{ClipVertex, Clipped, Planes, clip_coded};
+use crate::clip::{ClipVertex, Clipped, clip_coded};
 use crate::setup::{Cull, PlaneValues, Skip, Triangle, Viewport, WinVertex, setup, to_window};
 use crate::span::{Interp, draw_row, rows};
+use crate::vertex::VertexStage;
 use crate::{Framebuffer, Mat4, Mesh, Shader};
 
 /// Options of a draw call, fixed for all its triangles.
@@ -75,24 +76,23 @@ pub fn draw<S, const N: usize>(
 where
     S: Shader<N>,
 {
-    if fb.has_depth() {
-        draw_mesh::<S, N, true>(fb, mesh, mvp, shader, opts)
-    } else {
-        draw_mesh::<S, N, false>(fb, mesh, mvp, shader, opts)
-    }
+    draw_triangles(fb, mesh, mvp, shader, opts, 0..mesh.len())
 }
 
-/// Entries of the post-transform vertex cache (direct-mapped by index).
-const CACHE: usize = 64;
-
-/// A vertex after the vertex stage: clip position, outcode and, when it is
-/// inside every plane, its window position.
-#[derive(Clone, Copy)]
-struct Transformed {
-    index: u32,
-    pos: [f32; 4],
-    code: u8,
-    win: Option<WinVertex<0>>,
+/// Draws the listed triangles of `mesh`, in order.
+pub(crate) fn draw_triangles<S: Shader<N>, const N: usize>(
+    fb: &mut Framebuffer<'_, S::Color>,
+    mesh: &Mesh<'_>,
+    mvp: &Mat4,
+    shader: &S,
+    opts: &DrawOptions,
+    triangles: impl Iterator<Item = usize>,
+) -> Stats {
+    if fb.has_depth() {
+        draw_mesh::<S, N, true>(fb, mesh, mvp, shader, opts, triangles)
+    } else {
+        draw_mesh::<S, N, false>(fb, mesh, mvp, shader, opts, triangles)
+    }
 }
 
 fn draw_mesh<S: Shader<N>, const N: usize, const DEPTH: bool>(
@@ -101,43 +101,16 @@ fn draw_mesh<S: Shader<N>, const N: usize, const DEPTH: bool>(
     mvp: &Mat4,
     shader: &S,
     opts: &DrawOptions,
+    triangles: impl Iterator<Item = usize>,
 ) -> Stats {
-    let (w, h) = (fb.width(), fb.screen_height());
-    let vp = Viewport::new(w, h);
-    let planes = Planes::new(w, h);
+    let mut stage = VertexStage::new(mesh, mvp, fb.width(), fb.screen_height());
+    let vp = *stage.viewport();
+    let planes = *stage.planes();
     let mut stats = Stats::default();
-    // Each vertex of a mesh is shared by about six triangles: transform,
-    // classify and divide it once while it stays in this small cache.
-    let empty = Transformed {
-        index: u32::MAX,
-        pos: [0.0; 4],
-        code: 0,
-        win: None,
-    };
-    let mut cache = [empty; CACHE];
-    let positions = mesh.positions();
-    for t in mesh.triangles() {
+    for ti in triangles {
+        let Some(t) = mesh.triangle(ti) else { continue };
         stats.triangles += 1;
-        let idx = t.indices();
-        let tv = idx.map(|i| {
-            let slot = &mut cache[usize::from(i) % CACHE];
-            if slot.index != u32::from(i) {
-                let pos = mvp.transform(positions.get(usize::from(i)).copied().unwrap_or_default());
-                let code = planes.outcode(&pos);
-                let win = if code == 0 {
-                    to_window(&ClipVertex { pos, var: [] }, &vp)
-                } else {
-                    None
-                };
-                *slot = Transformed {
-                    index: u32::from(i),
-                    pos,
-                    code,
-                    win,
-                };
-            }
-            *slot
-        });
+        let tv = t.indices().map(|i| stage.get(i));
         let codes = tv.map(|v| v.code);
         if codes[0] & codes[1] & codes[2] != 0 {
             stats.clipped_away += 1;
@@ -181,15 +154,13 @@ fn draw_mesh<S: Shader<N>, const N: usize, const DEPTH: bool>(
                     stats.clipped_away += 1;
                     continue;
                 }
-                for i in 1..win.len() - 1 {
-                    piece::<S, N, DEPTH>(
-                        fb,
-                        [&win[0], &win[i], &win[i + 1]],
-                        &vp,
-                        shader,
-                        opts,
-                        &mut stats,
-                    );
+                // A fan from the first corner (windows(2) keeps it free of index checks).
+                if let Some((first, rest)) = win.split_first() {
+                    for pair in rest.windows(2) {
+                        if let [b, c] = pair {
+                            piece::<S, N, DEPTH>(fb, [first, b, c], &vp, shader, opts, &mut stats);
+                        }
+                    }
                 }
             }
         }

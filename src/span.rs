@@ -75,11 +75,12 @@ impl FloorDda {
 /// operands fit (a single instruction on Cortex-M3 and up).
 #[inline]
 fn floor_divmod(n: i64, d: i64) -> (i64, i64) {
+    // `checked_` so that no panic path is compiled in (d is never 0 here).
     let q = match (i32::try_from(n), i32::try_from(d)) {
-        (Ok(n32), Ok(d32)) => i64::from(n32.div_euclid(d32)),
-        _ => n.div_euclid(d),
+        (Ok(n32), Ok(d32)) => n32.checked_div_euclid(d32).map_or(0, i64::from),
+        _ => n.checked_div_euclid(d).unwrap_or(0),
     };
-    (q, n - q * d)
+    (q, n.wrapping_sub(q.wrapping_mul(d)))
 }
 
 /// What one edge says about a row.

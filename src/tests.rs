@@ -609,3 +609,63 @@ fn floor_fixed_matches_f64() {
         }
     }
 }
+
+#[test]
+fn binned_bands_equal_full_frame() {
+    let (w, h) = (64usize, 48usize);
+    let (pos, col, tris) = colour_scene();
+    let mesh = Mesh::new(&pos, &tris).unwrap().with_colors(&col).unwrap();
+    let sphere = MeshBuf::<561, 1024>::uv_sphere(32, 16).unwrap();
+    let smesh = sphere.mesh().unwrap();
+    let shader = VertexColor::<Rgb888>::new();
+    for (eye, cull) in [
+        ([0.5, 1.0, 6.0], Cull::None),
+        ([0.0, 0.3, 1.6], Cull::Back),
+        ([0.0, 0.0, 0.9], Cull::Back),
+    ] {
+        let mvp = camera(eye, [0.0, 0.0, 0.0], 0.1, 20.0, w, h);
+        let opts = DrawOptions {
+            interp: Interp::Span8,
+            cull,
+        };
+        let mut full = vec![Rgb888::BLACK; w * h];
+        let mut fd = vec![0u16; w * h];
+        let mut fb = Framebuffer::new(&mut full, w, h, w)
+            .unwrap()
+            .with_depth(&mut fd)
+            .unwrap();
+        fb.clear(Rgb888::BLACK);
+        draw(&mut fb, &mesh, &mvp, &shader, &opts);
+        draw(&mut fb, &smesh, &mvp, &Flat(Rgb888::GREEN), &opts);
+        for rows in [1usize, 5, 16] {
+            let mut s1 = vec![0u16; 4096];
+            let mut s2 = vec![0u16; 8192];
+            let b1 = Bins::<48>::new(&mut s1, &mesh, &mvp, &opts, w, h, rows).unwrap();
+            let b2 = Bins::<48>::new(&mut s2, &smesh, &mvp, &opts, w, h, rows).unwrap();
+            let mut banded = vec![Rgb888::BLACK; w * h];
+            let mut bp = vec![Rgb888::BLACK; w * rows];
+            let mut bd = vec![0u16; w * rows];
+            for y0 in (0..h).step_by(rows) {
+                let n = rows.min(h - y0);
+                let mut fb = Framebuffer::band(&mut bp, w, w, h, y0, n)
+                    .unwrap()
+                    .with_depth(&mut bd)
+                    .unwrap();
+                fb.clear(Rgb888::BLACK);
+                draw_binned(&mut fb, &mesh, &mvp, &shader, &opts, &b1);
+                draw_binned(&mut fb, &smesh, &mvp, &Flat(Rgb888::GREEN), &opts, &b2);
+                banded[y0 * w..(y0 + n) * w].copy_from_slice(&bp[..n * w]);
+            }
+            assert!(banded == full, "eye {eye:?} bands of {rows}");
+        }
+    }
+    // Too little storage or too many bands is an error, not a panic.
+    let mvp = camera([0.5, 1.0, 6.0], [0.0; 3], 0.1, 20.0, w, h);
+    let mut tiny = [0u16; 3];
+    assert!(matches!(
+        Bins::<48>::new(&mut tiny, &mesh, &mvp, &DrawOptions::default(), w, h, 4),
+        Err(Error::Capacity { .. })
+    ));
+    let mut s = vec![0u16; 4096];
+    assert!(Bins::<2>::new(&mut s, &mesh, &mvp, &DrawOptions::default(), w, h, 4).is_err());
+}

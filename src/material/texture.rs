@@ -270,7 +270,8 @@ impl Axis {
                 let m = i as u32 & (self.period - 1);
                 if m >= n { m ^ (self.period - 1) } else { m }
             }
-            AxisMode::Clamp => i.clamp(0, n as i32 - 1) as u32,
+            // max then min, not clamp: clamp has a panic path for min > max.
+            AxisMode::Clamp => i.min(n as i32 - 1).max(0) as u32,
             AxisMode::Repeat => self.reduce(i),
             AxisMode::Mirror => {
                 let m = self.reduce(i);

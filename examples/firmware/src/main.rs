@@ -48,17 +48,20 @@ static mut FB: [Rgb565; W * H] = [BLACK; W * H];
 static mut DEPTH: [u16; W * H] = [0; W * H];
 static mut BAND_FB: [Rgb565; W * BAND] = [BLACK; W * BAND];
 static mut BAND_DEPTH: [u16; W * BAND] = [0; W * BAND];
+/// Per-band triangle lists (not pixels): about 2.3 entries per triangle.
+static mut BINS: [u16; 4096] = [0; 4096];
 
 #[entry]
 fn main() -> ! {
     timer_start();
     // SAFETY: main runs once and nothing else touches these buffers.
-    let (fb_px, fb_depth, band_px, band_depth) = unsafe {
+    let (fb_px, fb_depth, band_px, band_depth, bin_storage) = unsafe {
         (
             &mut *core::ptr::addr_of_mut!(FB),
             &mut *core::ptr::addr_of_mut!(DEPTH),
             &mut *core::ptr::addr_of_mut!(BAND_FB),
             &mut *core::ptr::addr_of_mut!(BAND_DEPTH),
+            &mut *core::ptr::addr_of_mut!(BINS),
         )
     };
     let t0 = ticks();
@@ -82,9 +85,13 @@ fn main() -> ! {
         full.add(&fb_px[..], &fb_depth[..]);
         let full = full.finish();
 
-        // Bands of 16 rows through one 320x16 buffer.
+        // Bands of 16 rows through one 320x16 buffer, triangles binned once.
         let mut band = Summary::new();
-        let mut band_insns = 0;
+        let t3 = ticks();
+        let Ok(bins) = scenes.bin(&mut bin_storage[..], BAND) else {
+            fail("bins")
+        };
+        let mut band_insns = insns(t3, ticks());
         for y0 in (0..H).step_by(BAND) {
             let Ok(fb) = Framebuffer::band(&mut band_px[..], W, W, H, y0, BAND) else {
                 fail("band")
@@ -94,7 +101,7 @@ fn main() -> ! {
             };
             fb.clear(BLACK);
             let t3 = ticks();
-            scenes.draw(scene, &mut fb);
+            scenes.draw_band(scene, &mut fb, &bins);
             band_insns += insns(t3, ticks());
             band.add(&band_px[..], &band_depth[..]);
         }

@@ -41,7 +41,11 @@ fn main() -> ! {
             }
         }
     }
-    debug::exit(if sum > 0 { debug::EXIT_SUCCESS } else { debug::EXIT_FAILURE });
+    debug::exit(if sum > 0 {
+        debug::EXIT_SUCCESS
+    } else {
+        debug::EXIT_FAILURE
+    });
     loop {}
 }
 

@@ -2,7 +2,7 @@
 //! geometry plus a material plus an interpolation mode, drawn at 320 x 240
 //! Rgb565 with a `u16` depth buffer, full frame or band by band.
 
-use crate::sphere_floor::{self, SphereFloor, TEX, TEXTURE};
+use crate::sphere_floor::{self, SceneBins, SphereFloor, TEX, TEXTURE};
 use embedded_graphics_core::pixelcolor::{IntoStorage, Rgb565};
 use fixel::material::{Bilinear, Hermite, Texture, Textured, Unfiltered};
 use fixel::{Framebuffer, Interp, Stats};
@@ -108,22 +108,51 @@ impl Scenes {
     /// Draws `scene` into `fb` (a whole screen or one band), which the caller
     /// has cleared.
     pub fn draw(&self, scene: Scene, fb: &mut Framebuffer<'_, Rgb565>) -> Stats {
+        self.draw_with(scene, fb, None)
+    }
+
+    /// Bins the scene's triangles for bands of `band_rows` rows.
+    pub fn bin<'s>(
+        &self,
+        storage: &'s mut [u16],
+        band_rows: usize,
+    ) -> Result<SceneBins<'s>, fixel::Error> {
+        self.sphere_floor.bin(storage, band_rows)
+    }
+
+    /// Draws the band `fb` covers, walking only the triangles `bins` lists for it.
+    pub fn draw_band(
+        &self,
+        scene: Scene,
+        fb: &mut Framebuffer<'_, Rgb565>,
+        bins: &SceneBins<'_>,
+    ) -> Stats {
+        self.draw_with(scene, fb, Some(bins))
+    }
+
+    fn draw_with(
+        &self,
+        scene: Scene,
+        fb: &mut Framebuffer<'_, Rgb565>,
+        bins: Option<&SceneBins<'_>>,
+    ) -> Stats {
         let Ok(tex) = Texture::new(&TEXTURE[..], TEX, TEX) else {
             return Stats::default();
         };
         let sf = &self.sphere_floor;
+        let i = scene.interp;
+        macro_rules! go {
+            ($shader:expr) => {
+                match bins {
+                    Some(b) => sf.draw_band(fb, &$shader, i, b),
+                    None => sf.draw(fb, &$shader, i),
+                }
+            };
+        }
         match scene.filter {
-            Filter::Nearest => sf.draw(fb, &Unfiltered::new(tex.into()), scene.interp),
-            Filter::Bilinear => sf.draw(
-                fb,
-                &Textured::<_, Bilinear, Rgb565>::new(tex.into()),
-                scene.interp,
-            ),
-            Filter::Hermite => sf.draw(
-                fb,
-                &Textured::<_, Hermite, Rgb565>::new(tex.into()),
-                scene.interp,
-            ),
+            Filter::Nearest => go!(Unfiltered::new(tex.into())),
+            Filter::Bilinear => go!(Textured::<_, Bilinear, Rgb565>::new(tex.into())),
+            Filter::Hermite => go!(Textured::<_, Hermite, Rgb565>::new(tex.into())),
         }
     }
 }

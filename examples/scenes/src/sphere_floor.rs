@@ -3,7 +3,10 @@
 //! 320 x 240 Rgb565 with a `u16` depth buffer.
 
 use embedded_graphics_core::pixelcolor::Rgb565;
-use fixel::{Camera, Cull, DrawOptions, Framebuffer, Interp, Mat4, MeshBuf, Shader, Stats, draw};
+use fixel::{
+    Bins, Camera, Cull, DrawOptions, Error, Framebuffer, Interp, Mat4, MeshBuf, Shader, Stats,
+    draw, draw_binned,
+};
 
 /// Screen width.
 pub const WIDTH: usize = 320;
@@ -89,6 +92,66 @@ impl SphereFloor {
         }
     }
 
+    fn options(interp: Interp) -> DrawOptions {
+        DrawOptions {
+            interp,
+            cull: Cull::Back,
+        }
+    }
+
+    /// Bins both meshes for bands of `band_rows` rows, in `storage` (about
+    /// 3 entries per triangle is plenty for 16-row bands).
+    pub fn bin<'s>(
+        &self,
+        storage: &'s mut [u16],
+        band_rows: usize,
+    ) -> Result<SceneBins<'s>, Error> {
+        let opts = Self::options(Interp::Perspective);
+        let (a, b) = storage.split_at_mut(storage.len() / 4);
+        let floor = self.floor.mesh()?;
+        let sphere = self.sphere.mesh()?;
+        let mvp = self.view_projection.mul(&self.sphere_model);
+        Ok(SceneBins {
+            floor: Bins::new(
+                a,
+                &floor,
+                &self.view_projection,
+                &opts,
+                WIDTH,
+                HEIGHT,
+                band_rows,
+            )?,
+            sphere: Bins::new(b, &sphere, &mvp, &opts, WIDTH, HEIGHT, band_rows)?,
+        })
+    }
+
+    /// Draws the triangles of `bins` that touch the band `fb` covers.
+    pub fn draw_band<S: Shader<N, Color = Rgb565>, const N: usize>(
+        &self,
+        fb: &mut Framebuffer<'_, Rgb565>,
+        shader: &S,
+        interp: Interp,
+        bins: &SceneBins<'_>,
+    ) -> Stats {
+        let opts = Self::options(interp);
+        let mut stats = Stats::default();
+        if let Ok(floor) = self.floor.mesh() {
+            stats += draw_binned(
+                fb,
+                &floor,
+                &self.view_projection,
+                shader,
+                &opts,
+                &bins.floor,
+            );
+        }
+        if let Ok(sphere) = self.sphere.mesh() {
+            let mvp = self.view_projection.mul(&self.sphere_model);
+            stats += draw_binned(fb, &sphere, &mvp, shader, &opts, &bins.sphere);
+        }
+        stats
+    }
+
     /// Draws the floor, then the sphere, back faces culled, into `fb`
     /// (which the caller has cleared) with `shader` and `interp`.
     pub fn draw<S: Shader<N, Color = Rgb565>, const N: usize>(
@@ -97,10 +160,7 @@ impl SphereFloor {
         shader: &S,
         interp: Interp,
     ) -> Stats {
-        let opts = DrawOptions {
-            interp,
-            cull: Cull::Back,
-        };
+        let opts = Self::options(interp);
         let mut stats = Stats::default();
         if let Ok(floor) = self.floor.mesh() {
             stats += draw(fb, &floor, &self.view_projection, shader, &opts);
@@ -111,4 +171,11 @@ impl SphereFloor {
         }
         stats
     }
+}
+
+/// Per-band triangle lists of the scene's two meshes (up to 16 bands).
+#[derive(Debug)]
+pub struct SceneBins<'s> {
+    floor: Bins<'s, 16>,
+    sphere: Bins<'s, 16>,
 }

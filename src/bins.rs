@@ -1,0 +1,209 @@
+//! Binning for band rendering: which triangles touch which band of rows.
+//!
+//! Drawing a 320x240 screen as fifteen 320x16 bands through one small
+//! buffer repeats the draw call per band. [`Bins`] runs the vertex stage
+//! once per frame, sorts the triangles into per-band lists (a triangle
+//! that spans several bands is listed in each), and [`draw_binned`] then
+//! walks only the triangles of the band being drawn. The image is
+//! bit-identical to drawing every triangle.
+
+use crate::render::{DrawOptions, Stats, draw_triangles};
+use crate::setup::Cull;
+use crate::vertex::VertexStage;
+use crate::{Error, Framebuffer, Mat4, Mesh, Shader};
+
+/// Per-band triangle lists of one draw call, in caller-supplied storage,
+/// for up to `B` bands.
+///
+/// ```
+/// use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
+/// use fixel::{Bins, Camera, DrawOptions, Flat, Framebuffer, MeshBuf, draw_binned};
+///
+/// let cube = MeshBuf::<24, 12>::cube().unwrap();
+/// let mesh = cube.mesh().unwrap();
+/// let mvp = Camera::look_at_perspective([2.0, 2.0, 4.0], [0.0; 3], [0.0, 1.0, 0.0], 60.0, 4.0 / 3.0, 0.5, 20.0)
+///     .unwrap()
+///     .view_projection();
+/// let opts = DrawOptions::default();
+/// let mut storage = [0u16; 64];
+/// let bins = Bins::<15>::new(&mut storage, &mesh, &mvp, &opts, 320, 240, 16).unwrap();
+/// let mut band = [Rgb565::BLACK; 320 * 16];
+/// for y0 in (0..240).step_by(16) {
+///     let mut fb = Framebuffer::band(&mut band, 320, 320, 240, y0, 16).unwrap();
+///     fb.clear(Rgb565::BLACK);
+///     draw_binned(&mut fb, &mesh, &mvp, &Flat(Rgb565::RED), &opts, &bins);
+///     // ... send the band to the display
+/// }
+/// ```
+#[derive(Debug)]
+pub struct Bins<'s, const B: usize> {
+    list: &'s [u16],
+    /// End of band `k`'s list in `list` (its start is the previous end).
+    ends: [u32; B],
+    band_rows: usize,
+    bands: usize,
+}
+
+impl<'s, const B: usize> Bins<'s, B> {
+    /// Bins the triangles of `mesh` under `mvp` (and `opts.cull`) for a
+    /// `width x height` screen drawn in bands of `band_rows`. Fails if the
+    /// screen needs more than `B` bands, the mesh has more than 65536
+    /// triangles, or `storage` cannot hold the lists.
+    pub fn new(
+        storage: &'s mut [u16],
+        mesh: &Mesh<'_>,
+        mvp: &Mat4,
+        opts: &DrawOptions,
+        width: usize,
+        height: usize,
+        band_rows: usize,
+    ) -> Result<Self, Error> {
+        if width == 0 || height == 0 || band_rows == 0 {
+            return Err(Error::ZeroSize);
+        }
+        let bands = height.div_ceil(band_rows);
+        if bands > B {
+            return Err(Error::Capacity {
+                what: "bands",
+                needed: bands,
+                capacity: B,
+            });
+        }
+        if mesh.len() > 1 << 16 {
+            return Err(Error::Capacity {
+                what: "binned triangles",
+                needed: mesh.len(),
+                capacity: 1 << 16,
+            });
+        }
+        let mut stage = VertexStage::new(mesh, mvp, width, height);
+        let mut counts = [0u32; B];
+        for t in 0..mesh.len() {
+            if let Some((b0, b1)) = band_range(&mut stage, mesh, t, opts.cull, height, band_rows) {
+                for c in &mut counts[b0..=b1] {
+                    *c += 1;
+                }
+            }
+        }
+        let total: u32 = counts.iter().sum();
+        if total as usize > storage.len() {
+            return Err(Error::Capacity {
+                what: "bin storage",
+                needed: total as usize,
+                capacity: storage.len(),
+            });
+        }
+        let mut ends = [0u32; B];
+        let mut fill = [0u32; B];
+        let mut acc = 0;
+        for k in 0..B {
+            fill[k] = acc;
+            acc += counts[k];
+            ends[k] = acc;
+        }
+        for t in 0..mesh.len() {
+            if let Some((b0, b1)) = band_range(&mut stage, mesh, t, opts.cull, height, band_rows) {
+                for f in &mut fill[b0..=b1] {
+                    if let Some(slot) = storage.get_mut(*f as usize) {
+                        *slot = t as u16;
+                    }
+                    *f += 1;
+                }
+            }
+        }
+        Ok(Bins {
+            list: storage,
+            ends,
+            band_rows,
+            bands,
+        })
+    }
+
+    /// The triangles that touch band `k` (rows `k * band_rows ..`).
+    pub fn band(&self, k: usize) -> &[u16] {
+        if k >= self.bands.min(B) {
+            return &[];
+        }
+        let start = if k == 0 { 0 } else { self.ends[k - 1] } as usize;
+        self.list.get(start..self.ends[k] as usize).unwrap_or(&[])
+    }
+
+    /// Rows per band.
+    pub fn band_rows(&self) -> usize {
+        self.band_rows
+    }
+
+    /// Number of bands.
+    pub fn bands(&self) -> usize {
+        self.bands
+    }
+}
+
+/// The bands a triangle may touch, or `None` if it surely draws nothing
+/// (outside one clip plane, culled, or covering no pixel row). Triangles
+/// that need clipping are conservatively given every band.
+fn band_range(
+    stage: &mut VertexStage<'_>,
+    mesh: &Mesh<'_>,
+    t: usize,
+    cull: Cull,
+    height: usize,
+    band_rows: usize,
+) -> Option<(usize, usize)> {
+    let idx = mesh.triangle(t)?.indices();
+    let v = idx.map(|i| stage.get(i));
+    let codes = v.map(|v| v.code);
+    if codes[0] & codes[1] & codes[2] != 0 {
+        return None;
+    }
+    let last = height.div_ceil(band_rows) - 1;
+    let [Some(a), Some(b), Some(c)] = v.map(|v| v.win) else {
+        return Some((0, last));
+    };
+    let area = (i64::from(b.x) - i64::from(a.x)) * (i64::from(c.y) - i64::from(a.y))
+        - (i64::from(c.x) - i64::from(a.x)) * (i64::from(b.y) - i64::from(a.y));
+    if area == 0 || (cull == Cull::Back && area > 0) {
+        return None;
+    }
+    let (lo, hi) = (a.y.min(b.y).min(c.y), a.y.max(b.y).max(c.y));
+    // Rows whose centre 256 r + 128 lies in [lo, hi], as the set-up computes them.
+    let first = (lo - 128 + 255).div_euclid(256).max(0);
+    let last_row = (hi - 128).div_euclid(256).min(height as i32 - 1);
+    if first > last_row {
+        return None;
+    }
+    Some((
+        first as usize / band_rows,
+        (last_row as usize / band_rows).min(last),
+    ))
+}
+
+/// Draws the triangles of `bins` that touch the band `fb` covers. A band
+/// that does not line up with the bins' bands falls back to every triangle,
+/// so the result is always the same as [`draw`](crate::draw).
+pub fn draw_binned<S, const N: usize, const B: usize>(
+    fb: &mut Framebuffer<'_, S::Color>,
+    mesh: &Mesh<'_>,
+    mvp: &Mat4,
+    shader: &S,
+    opts: &DrawOptions,
+    bins: &Bins<'_, B>,
+) -> Stats
+where
+    S: Shader<N>,
+{
+    let (y0, rows) = (fb.y0(), fb.rows());
+    let aligned = y0 % bins.band_rows == 0 && rows <= bins.band_rows;
+    if !aligned {
+        return draw_triangles(fb, mesh, mvp, shader, opts, 0..mesh.len());
+    }
+    let list = bins.band(y0 / bins.band_rows);
+    draw_triangles(
+        fb,
+        mesh,
+        mvp,
+        shader,
+        opts,
+        list.iter().map(|&t| usize::from(t)),
+    )
+}
