@@ -8,7 +8,7 @@
 //! bit-identical to drawing every triangle.
 
 use crate::render::{DrawOptions, Stats, draw_triangles};
-use crate::setup::Cull;
+use crate::setup::{Cull, bounds};
 use crate::vertex::VertexStage;
 use crate::{Error, Framebuffer, Mat4, Mesh, Shader};
 
@@ -160,18 +160,12 @@ fn band_range(
     let [Some(a), Some(b), Some(c)] = v.map(|v| v.win) else {
         return Some((0, last));
     };
-    let area = (i64::from(b.x) - i64::from(a.x)) * (i64::from(c.y) - i64::from(a.y))
-        - (i64::from(c.x) - i64::from(a.x)) * (i64::from(b.y) - i64::from(a.y));
-    if area == 0 || (cull == Cull::Back && area > 0) {
-        return None;
-    }
-    let (lo, hi) = (a.y.min(b.y).min(c.y), a.y.max(b.y).max(c.y));
-    // Rows whose centre 256 r + 128 lies in [lo, hi], as the set-up computes them.
-    let first = (lo - 128 + 255).div_euclid(256).max(0);
-    let last_row = (hi - 128).div_euclid(256).min(height as i32 - 1);
-    if first > last_row {
-        return None;
-    }
+    // The set-up's own test, on the whole screen: the same rows it will walk.
+    let vp = *stage.viewport();
+    let screen = (0, height as i32 - 1);
+    let (first, last_row) = bounds([(a.x, a.y), (b.x, b.y), (c.x, c.y)], cull, &vp, screen)
+        .ok()?
+        .rows;
     Some((
         first as usize / band_rows,
         (last_row as usize / band_rows).min(last),

@@ -64,17 +64,18 @@ const RECIP_SEED: [u32; 128] = {
 /// ```
 #[inline]
 pub fn recip_norm(x: u32) -> u32 {
-    let x = u64::from(x | 0x8000_0000);
+    let x = x | 0x8000_0000;
     // y approximates 2^63 / x as 2.30 of 1/(x/2^32): y = 2^30 * 2^32 / x.
-    let mut y = u64::from(RECIP_SEED[((x >> 24) & 0x7f) as usize]);
+    let mut y = RECIP_SEED[((x >> 24) & 0x7f) as usize];
     for _ in 0..2 {
-        // e = 2 - x y (x in 0.32, y in 2.30 -> x y in 2.30 after >> 32)
-        let xy = (x * y) >> 32;
-        let e = (1u64 << 31).wrapping_sub(xy);
-        y = (y * e) >> 30;
+        // e = 2 - x y (x in 0.32, y in 2.30 -> x y in 2.30 after >> 32);
+        // 32 x 32 -> 64-bit products only (one `umull` each on Cortex-M3+).
+        let xy = ((u64::from(x) * u64::from(y)) >> 32) as u32;
+        let e = (1u32 << 31).wrapping_sub(xy);
+        y = ((u64::from(y) * u64::from(e)) >> 30).min(u64::from(u32::MAX)) as u32;
     }
     // y ~ 2^62 / x; one more bit for 2^63 / x.
-    (y << 1).min(u64::from(u32::MAX)) as u32
+    (u64::from(y) << 1).min(u64::from(u32::MAX)) as u32
 }
 
 /// A reciprocal `1/x` of a positive integer, kept as a normalised mantissa

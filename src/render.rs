@@ -2,7 +2,9 @@
 //! the stages in order — vertex, clip, set-up, span, shade, target.
 
 use crate::clip::{ClipVertex, Clipped, clip_coded};
-use crate::setup::{Cull, PlaneValues, Skip, Triangle, Viewport, WinVertex, setup, to_window};
+use crate::setup::{
+    Cull, PlaneValues, Skip, Triangle, Viewport, WinVertex, bounds, setup, to_window,
+};
 use crate::span::{Interp, draw_row, rows};
 use crate::vertex::VertexStage;
 use crate::{Framebuffer, Mat4, Mesh, Shader};
@@ -33,6 +35,16 @@ pub struct Stats {
     pub offscreen: u32,
     /// Pixels rasterized: covered by a drawn triangle, before the depth test.
     pub pixels: u32,
+}
+
+impl Stats {
+    fn count(&mut self, skip: Skip) {
+        match skip {
+            Skip::Culled => self.culled += 1,
+            Skip::Degenerate => self.degenerate += 1,
+            Skip::Offscreen => self.offscreen += 1,
+        }
+    }
 }
 
 impl core::ops::AddAssign for Stats {
@@ -116,12 +128,21 @@ fn draw_mesh<S: Shader<N>, const N: usize, const DEPTH: bool>(
             stats.clipped_away += 1;
             continue;
         }
+        let all_inside = tv.map(|v| v.win);
+        if let [Some(a), Some(b), Some(c)] = all_inside {
+            // Skip culled, empty and off-band triangles before any varying is made.
+            let band = (fb.y0() as i32, (fb.y0() + fb.rows()) as i32 - 1);
+            if let Err(skip) = bounds([(a.x, a.y), (b.x, b.y), (c.x, c.y)], opts.cull, &vp, band) {
+                stats.count(skip);
+                continue;
+            }
+        }
         let var = if N == 0 {
             [[0; N]; 3]
         } else {
             shader.triangle(&t.corners())
         };
-        if let [Some(a), Some(b), Some(c)] = tv.map(|v| v.win) {
+        if let [Some(a), Some(b), Some(c)] = all_inside {
             let with = |v: WinVertex<0>, var: [i32; N]| WinVertex {
                 x: v.x,
                 y: v.y,
@@ -183,9 +204,7 @@ fn piece<S: Shader<N>, const N: usize, const DEPTH: bool>(
             stats.rasterized += 1;
             stats.pixels += raster::<S, N, DEPTH>(fb, &tri, shader, opts.interp);
         }
-        Err(Skip::Culled) => stats.culled += 1,
-        Err(Skip::Degenerate) => stats.degenerate += 1,
-        Err(Skip::Offscreen) => stats.offscreen += 1,
+        Err(skip) => stats.count(skip),
     }
 }
 

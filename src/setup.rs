@@ -160,16 +160,6 @@ pub struct Plane {
 }
 
 impl Plane {
-    /// The plane through values `v` at the corners, given `n_x = sum v_k (-dy_k)`
-    /// and `n_y = sum v_k dx_k` over the edges, divided by `2A` with `inv`.
-    fn new(v0: i64, n: [i128; 2], inv: &AreaRecip) -> Plane {
-        Plane {
-            v0,
-            gx: inv.div(n[0]),
-            gy: inv.div(n[1]),
-        }
-    }
-
     /// Value at subpixel offset `(ox, oy)` from corner 0.
     #[inline(always)]
     pub fn at(&self, ox: i64, oy: i64) -> i64 {
@@ -211,26 +201,119 @@ impl AreaRecip {
 }
 
 impl AreaRecip {
-    /// `n / 2A` for an `i64` numerator: a 64 x 32 bit product in two
-    /// 32 x 32 multiplies.
+    /// `(d0 e0 + d1 e1) 2^extra / 2A`.
+    #[inline]
+    fn gradient(&self, d: [i64; 2], e: [i64; 2], extra: u32) -> i64 {
+        let sum = d[0]
+            .checked_mul(e[0])
+            .and_then(|a| d[1].checked_mul(e[1]).and_then(|b| a.checked_add(b)));
+        match sum {
+            Some(n) => self.div64_scaled(n, extra),
+            None => {
+                let n = i128::from(d[0]) * i128::from(e[0]) + i128::from(d[1]) * i128::from(e[1]);
+                self.div(n << extra)
+            }
+        }
+    }
+
+    /// `n / 2A` for an `i64` numerator.
     #[inline]
     fn div64(&self, n: i64) -> i64 {
-        let mag = n.unsigned_abs();
-        let m = u64::from(self.0.mant);
-        let lo = (mag & 0xFFFF_FFFF) * m;
-        let hi = (mag >> 32) * m; // product = hi 2^32 + lo, < 2^96
-        let shift = self.0.shift;
-        let q = if shift >= 32 {
-            let top = hi + (lo >> 32); // product >> 32
-            let s = shift - 32;
-            if s >= 64 { 0 } else { top >> s }
-        } else {
-            // shift < 32 only for 2A < 1, which does not happen; keep it total.
-            (hi << (32 - shift)).saturating_add(lo >> shift)
-        };
+        self.div64_scaled(n, 0)
+    }
+
+    /// `n 2^extra / 2A`, without forming `n 2^extra`: a 64 x 32 bit product
+    /// in two 32 x 32 multiplies, shifted; saturating.
+    #[inline]
+    fn div64_scaled(&self, n: i64, extra: u32) -> i64 {
+        let q = mul_shr(
+            n.unsigned_abs(),
+            u64::from(self.0.mant),
+            self.0.shift as i32 - extra as i32,
+        );
         let q = q.min(i64::MAX as u64) as i64;
         if n < 0 { -q } else { q }
     }
+}
+
+/// `(a m) >> s` for `m < 2^32`, saturating at `u64::MAX`.
+#[inline]
+fn mul_shr(a: u64, m: u64, s: i32) -> u64 {
+    let lo = (a & 0xFFFF_FFFF) * m;
+    let hi = (a >> 32) * m; // a m = hi 2^32 + lo, < 2^96
+    if s >= 32 {
+        let top = hi + (lo >> 32); // (a m) >> 32
+        let s = (s - 32) as u32;
+        if s >= 64 { 0 } else { top >> s }
+    } else if s >= 0 {
+        let s = s as u32;
+        if hi >> (32 + s) != 0 {
+            return u64::MAX;
+        }
+        (hi << (32 - s)).saturating_add(lo >> s)
+    } else if a == 0 {
+        0
+    } else {
+        u64::MAX
+    }
+}
+
+/// What the set-up knows from a triangle's three window positions alone.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Bounds {
+    /// Twice the area in subpixels squared, made positive.
+    pub area2: i64,
+    /// First and last pixel row covered by the bounding box, inside the screen.
+    pub rows: (i32, i32),
+    /// First and last pixel column, likewise.
+    pub cols: (i32, i32),
+    /// Whether corners 1 and 2 must swap to make the area positive.
+    pub swap: bool,
+}
+
+/// The bounding rows and columns, area and orientation of a triangle at
+/// snapped positions `p`, or why it draws nothing: no pixel row of the band
+/// or column of the screen in its box, zero area, or a culled back face.
+pub fn bounds(
+    p: [(i32, i32); 3],
+    cull: Cull,
+    vp: &Viewport,
+    band: (i32, i32),
+) -> Result<Bounds, Skip> {
+    let extent = |a: [i32; 3]| (a[0].min(a[1]).min(a[2]), a[0].max(a[1]).max(a[2]));
+    let one = SUBPIXEL_ONE;
+    let half = one / 2;
+    // Pixel centres 256 p + 128 inside [min, max]: p in ceil((min-128)/256) ..= floor((max-128)/256).
+    let span = |lo: i32, hi: i32, first: i32, last: i32| {
+        let a = (lo - half + one - 1).div_euclid(one).max(first);
+        let b = (hi - half).div_euclid(one).min(last);
+        (a, b)
+    };
+    let (y_lo, y_hi) = extent(p.map(|c| c.1));
+    let rows = span(y_lo, y_hi, 0, vp.height - 1);
+    if rows.0 > rows.1 || rows.1 < band.0 || rows.0 > band.1 {
+        return Err(Skip::Offscreen);
+    }
+    let [(x0, y0), (x1, y1), (x2, y2)] = p.map(|(x, y)| (i64::from(x), i64::from(y)));
+    let area2 = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
+    if area2 == 0 {
+        return Err(Skip::Degenerate);
+    }
+    // y down: counter-clockwise in GL's y-up window is area2 < 0 here.
+    if cull == Cull::Back && area2 > 0 {
+        return Err(Skip::Culled);
+    }
+    let (x_lo, x_hi) = extent(p.map(|c| c.0));
+    let cols = span(x_lo, x_hi, 0, vp.width - 1);
+    if cols.0 > cols.1 {
+        return Err(Skip::Offscreen);
+    }
+    Ok(Bounds {
+        area2: area2.abs(),
+        rows,
+        cols,
+        swap: area2 < 0,
+    })
 }
 
 /// A triangle ready for the span stage.
@@ -287,6 +370,9 @@ pub struct PlaneValues<const N: usize> {
 /// false gives screen-space (affine) interpolation.
 /// `band` is the range of screen rows being drawn: a triangle outside it is
 /// skipped before anything else is computed.
+///
+/// The render stage calls [`bounds`] first, on positions alone, so that a
+/// triangle that will be skipped costs no varyings.
 pub fn setup<const N: usize>(
     v: [&WinVertex<N>; 3],
     cull: Cull,
@@ -294,42 +380,17 @@ pub fn setup<const N: usize>(
     vp: &Viewport,
     band: (i32, i32),
 ) -> Result<Triangle<N>, Skip> {
-    let extent = |a: [i32; 3]| (a[0].min(a[1]).min(a[2]), a[0].max(a[1]).max(a[2]));
-    let one = SUBPIXEL_ONE;
-    let half = one / 2;
-    // Pixel centres 256 p + 128 inside [min, max]: p in ceil((min-128)/256) ..= floor((max-128)/256).
-    let span = |lo: i32, hi: i32, first: i32, last: i32| {
-        let a = (lo - half + one - 1).div_euclid(one).max(first);
-        let b = (hi - half).div_euclid(one).min(last);
-        (a, b)
-    };
-    let (y_lo, y_hi) = extent([v[0].y, v[1].y, v[2].y]);
-    let rows = span(y_lo, y_hi, 0, vp.height - 1);
-    if rows.0 > rows.1 || rows.1 < band.0 || rows.0 > band.1 {
-        return Err(Skip::Offscreen);
-    }
-    let cross = |a: &WinVertex<N>, b: &WinVertex<N>, c: &WinVertex<N>| {
-        (i64::from(b.x) - i64::from(a.x)) * (i64::from(c.y) - i64::from(a.y))
-            - (i64::from(c.x) - i64::from(a.x)) * (i64::from(b.y) - i64::from(a.y))
-    };
-    let mut area2 = cross(v[0], v[1], v[2]);
-    if area2 == 0 {
-        return Err(Skip::Degenerate);
-    }
-    // y down: counter-clockwise in GL's y-up window is area2 < 0 here.
-    if cull == Cull::Back && area2 > 0 {
-        return Err(Skip::Culled);
-    }
+    let Bounds {
+        area2,
+        rows,
+        cols,
+        swap,
+    } = bounds([v[0], v[1], v[2]].map(|c| (c.x, c.y)), cull, vp, band)?;
     let [v0, mut v1, mut v2] = v;
-    if area2 < 0 {
+    if swap {
         core::mem::swap(&mut v1, &mut v2);
-        area2 = -area2;
     }
-    let (x_lo, x_hi) = extent([v0.x, v1.x, v2.x]);
-    let cols = span(x_lo, x_hi, 0, vp.width - 1);
-    if cols.0 > cols.1 {
-        return Err(Skip::Offscreen);
-    }
+    let one = SUBPIXEL_ONE;
     let edges = [
         Edge::new(v1.x, v1.y, v2.x, v2.y),
         Edge::new(v2.x, v2.y, v0.x, v0.y),
@@ -339,15 +400,15 @@ pub fn setup<const N: usize>(
     // Edge k's change per subpixel: -dy_k in x, dx_k in y. Corner k's
     // barycentric is E_k / 2A, so a plane through values v_k has gradient
     // sum_k v_k (-dy_k, dx_k) / 2A; with v relative to v_0 only k = 1, 2 count.
-    let d = |e: &Edge| {
-        (
-            i128::from(e.a / i64::from(one)),
-            i128::from(e.b / i64::from(one)),
-        )
-    };
-    let (g1, g2) = (d(&edges[1]), d(&edges[2]));
-    let plane = |v0: i64, d1: i128, d2: i128| {
-        Plane::new(v0, [d1 * g1.0 + d2 * g2.0, d1 * g1.1 + d2 * g2.1], &inv)
+    // Each plane value is `d_k * scale_k * 2^extra` with the `2^extra` applied
+    // after the sum, so the sum nearly always fits `i64` (an `i128` fallback
+    // keeps the rare large case exact).
+    let e = |e: &Edge| [e.a / i64::from(one), e.b / i64::from(one)];
+    let (g1, g2) = (e(&edges[1]), e(&edges[2]));
+    let plane = |v0: i64, d: [i64; 2], extra: u32| Plane {
+        v0,
+        gx: inv.gradient([d[0], d[1]], [g1[0], g2[0]], extra),
+        gy: inv.gradient([d[0], d[1]], [g1[1], g2[1]], extra),
     };
     // Perspective weights 1/h relative to the largest (the nearest corner).
     let full = (1u32 << PERSP_BITS) as f32;
@@ -358,28 +419,26 @@ pub fn setup<const N: usize>(
         [1 << PERSP_BITS; 3]
     };
     let qs = Q_BITS - PERSP_BITS;
-    let q = plane(
-        w[0] << qs,
-        i128::from(w[1] - w[0]) << qs,
-        i128::from(w[2] - w[0]) << qs,
-    );
+    let q = plane(w[0] << qs, [w[1] - w[0], w[2] - w[0]], qs);
     let mut m = [Plane::default(); N];
     // m at corner j is w_j (a_j - a_0) in 2^-30 LSB: W_j (2^24 scale) * d * 2^6.
-    let mscale = 1i128 << (M_BITS - PERSP_BITS);
+    let mshift = M_BITS - PERSP_BITS;
+    // Gradients of m: sum_k d_k (W_k e_k) 2^6 / 2A, with W_k e_k < 2^48.
+    let (wg1, wg2) = ([w[1] * g1[0], w[1] * g1[1]], [w[2] * g2[0], w[2] * g2[1]]);
     for k in 0..N {
-        let d1 = i128::from(v1.var[k]) - i128::from(v0.var[k]);
-        let d2 = i128::from(v2.var[k]) - i128::from(v0.var[k]);
-        m[k] = plane(
-            0,
-            i128::from(w[1]) * d1 * mscale,
-            i128::from(w[2]) * d2 * mscale,
-        );
+        let d1 = i64::from(v1.var[k]) - i64::from(v0.var[k]);
+        let d2 = i64::from(v2.var[k]) - i64::from(v0.var[k]);
+        m[k] = Plane {
+            v0: 0,
+            gx: inv.gradient([d1, d2], [wg1[0], wg2[0]], mshift),
+            gy: inv.gradient([d1, d2], [wg1[1], wg2[1]], mshift),
+        };
     }
     let zr = (1i64 << (DEPTH_FRAC_BITS - 1)) << Z_BITS;
     let z = plane(
         (i64::from(v0.z) << Z_BITS) + zr,
-        i128::from(v1.z - v0.z) << Z_BITS,
-        i128::from(v2.z - v0.z) << Z_BITS,
+        [i64::from(v1.z - v0.z), i64::from(v2.z - v0.z)],
+        Z_BITS,
     );
     // Affine steps: with q = 1 (2^62), a - a_0 = m >> 30.
     let fine = Z_BITS + DEPTH_FRAC_BITS - DEPTH_FINE_BITS;
@@ -462,16 +521,21 @@ impl<const N: usize> Triangle<N> {
         let z = (p.z >> fine).clamp(0, i64::from(u32::MAX)) as u32;
         let mut var = self.var0;
         if N > 0 {
-            let q = p.q.max(1);
-            let l = q.leading_zeros() - 1; // q << l has its top bit at 62
-            let qs = ((q << l) >> 31) as u32; // in [2^31, 2^32)
+            // q >= 2^38 inside the triangle (every weight is >= 1 in 0.24);
+            // the floor keeps its high word non-zero whatever the rounding.
+            let q = p.q.max(1 << 32);
+            let (qh, ql) = ((q >> 32) as u32, q as u32);
+            // Normalise with 32-bit shifts: q << l has its top bit at 62.
+            let l = qh.leading_zeros() - 1; // 0 ..= 30
+            let hi = (qh << l) | ((ql >> 1) >> (31 - l));
+            let qs = (hi << 1) | ((ql << l) >> 31); // bits 62..31 of q << l, in [2^31, 2^32)
             let r = i64::from(recip_norm(qs)); // ~ 2^63 / qs
             for k in 0..N {
-                let ms = (p.m[k].wrapping_shl(l) >> 32) as i32;
+                let (mh, ml) = ((p.m[k] >> 32) as u32, p.m[k] as u32);
+                let ms = ((mh << l) | ((ml >> 1) >> (31 - l))) as i32; // high word of m << l
                 let da = (i64::from(ms) * r) >> 30;
-                var[k] = (i64::from(self.var0[k]) + da)
-                    .clamp(i64::from(i32::MIN), i64::from(i32::MAX))
-                    as i32;
+                // |a - a_0| is bounded by the corners' differences: no clamp needed.
+                var[k] = self.var0[k].wrapping_add(da as i32);
             }
         }
         Sample { var, z }
