@@ -25,7 +25,7 @@ use crate::{Error, Framebuffer, Mat4, Mesh, Shader};
 ///     .unwrap()
 ///     .view_projection();
 /// let opts = DrawOptions::default();
-/// let mut storage = [0u16; 64];
+/// let mut storage = [0u16; 256];
 /// let bins = Bins::<15>::new(&mut storage, &mesh, &mvp, &opts, 320, 240, 16).unwrap();
 /// let mut band = [Rgb565::BLACK; 320 * 16];
 /// for y0 in (0..240).step_by(16) {
