@@ -1,5 +1,7 @@
 //! Float reference and accuracy tooling for fixel.
 #![warn(missing_docs)]
 
+pub mod accuracy;
+pub mod core;
 pub mod metrics;
 pub mod reference;
