@@ -531,3 +531,38 @@ fn span32_steps_keep_2_8_texel() {
         u.worst
     );
 }
+
+/// Minimal case of a span-mode row end: rows of exactly two pixels (a quad
+/// 2 px wide), Span8. Both pixels are knots (the row's first and last), so
+/// both are exact perspective. Bound: uv error at most 2^-8 texel.
+#[test]
+fn span8_two_pixel_rows_are_exact_at_both_ends() {
+    let pts = [
+        [10.0, 0.0, 1.0],
+        [12.0, 0.0, 1.0],
+        [12.0, 8.0, 1.0],
+        [10.0, 8.0, 1.0],
+    ];
+    let uv = [[0.0, 0.0], [0.25, 0.0], [0.25, 0.5], [0.0, 0.5]];
+    let g = window_geometry(32, 8, &pts, &uv, &[[0, 1, 2], [0, 2, 3]]);
+    let (o, _) = run_texture(
+        "two-pixel-rows",
+        &g,
+        [4, 4],
+        &random_colors(16, 2),
+        [Wrap::Repeat; 2],
+        Filter::Nearest,
+        Interp::Span8,
+    );
+    let u = o.uv.expect("uv");
+    println!(
+        "two-pixel rows, Span8: uv max {:.5} texel (bound 2^-8), worst {:?}",
+        u.max_err, u.worst
+    );
+    assert!(
+        u.max_excess <= 0.0,
+        "two-pixel rows: uv error {:.5} texel > 2^-8 at {:?}",
+        u.max_err,
+        u.worst
+    );
+}
