@@ -4,4 +4,5 @@
 pub mod accuracy;
 pub mod core;
 pub mod metrics;
+pub mod perf;
 pub mod reference;
