@@ -335,6 +335,9 @@ pub struct Triangle<const N: usize> {
     z: Plane,
     /// Varyings at corner 0.
     var0: [i32; N],
+    /// Per varying, extra bits kept in the perspective divide: the largest
+    /// corner difference `D` leaves `32 - log2 D` bits of headroom.
+    headroom: [u32; N],
     /// Screen-space change per pixel to the right of the varyings (exact
     /// for affine interpolation) and of the depth (always affine).
     pub linear: Linear<N>,
@@ -343,10 +346,32 @@ pub struct Triangle<const N: usize> {
 /// Per-pixel steps along a row of a screen-linear interpolation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Linear<const N: usize> {
-    /// Varyings' change per pixel (valid when the triangle was set up affine).
-    pub dv: [i32; N],
+    /// Varyings' change per pixel (valid when the triangle was set up affine),
+    /// as whole units and a 0.32 fraction.
+    pub dv: [Step; N],
     /// Depth's change per pixel, in [`DepthFine`] units.
     pub dz: i32,
+}
+
+/// A per-pixel step of a varying: `whole + frac / 2^32` units, with
+/// `frac` carried pixel to pixel so linear interpolation stays within half a
+/// unit over any number of pixels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Step {
+    /// Whole units (the floor of the step).
+    pub whole: i32,
+    /// Fraction of a unit, 0.32.
+    pub frac: u32,
+}
+
+impl Step {
+    /// The step of `v` units per pixel with `bits` fractional bits (`bits <= 32`).
+    pub fn from_fixed(v: i64, bits: u32) -> Step {
+        Step {
+            whole: (v >> bits).clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32,
+            frac: ((v << (32 - bits)) & 0xFFFF_FFFF) as u32,
+        }
+    }
 }
 
 /// Values at one pixel: varyings and depth (rounding offset included).
@@ -421,6 +446,7 @@ pub fn setup<const N: usize>(
     let qs = Q_BITS - PERSP_BITS;
     let q = plane(w[0] << qs, [w[1] - w[0], w[2] - w[0]], qs);
     let mut m = [Plane::default(); N];
+    let mut headroom = [0u32; N];
     // m at corner j is w_j (a_j - a_0) in 2^-30 LSB: W_j (2^24 scale) * d * 2^6.
     let mshift = M_BITS - PERSP_BITS;
     // Gradients of m: sum_k d_k (W_k e_k) 2^6 / 2A, with W_k e_k < 2^48.
@@ -428,6 +454,8 @@ pub fn setup<const N: usize>(
     for k in 0..N {
         let d1 = i64::from(v1.var[k]) - i64::from(v0.var[k]);
         let d2 = i64::from(v2.var[k]) - i64::from(v0.var[k]);
+        let bits = 64 - (d1.unsigned_abs() | d2.unsigned_abs() | 1).leading_zeros();
+        headroom[k] = 32u32.saturating_sub(bits).min(30);
         m[k] = Plane {
             v0: 0,
             gx: inv.gradient([d1, d2], [wg1[0], wg2[0]], mshift),
@@ -447,7 +475,7 @@ pub fn setup<const N: usize>(
             as i32
     };
     let linear = Linear {
-        dv: m.map(|p| round(p.step_x(), M_BITS)),
+        dv: m.map(|p| Step::from_fixed(p.step_x(), M_BITS)),
         dz: round(z.step_x(), fine),
     };
     Ok(Triangle {
@@ -459,6 +487,7 @@ pub fn setup<const N: usize>(
         m,
         z,
         var0: v0.var,
+        headroom,
         linear,
     })
 }
@@ -531,9 +560,11 @@ impl<const N: usize> Triangle<N> {
             let qs = (hi << 1) | ((ql << l) >> 31); // bits 62..31 of q << l, in [2^31, 2^32)
             let r = i64::from(recip_norm(qs)); // ~ 2^63 / qs
             for k in 0..N {
-                let (mh, ml) = ((p.m[k] >> 32) as u32, p.m[k] as u32);
-                let ms = ((mh << l) | ((ml >> 1) >> (31 - l))) as i32; // high word of m << l
-                let da = (i64::from(ms) * r) >> 30;
+                // |m << l| <= D 2^30 for corner differences up to D, so keeping
+                // `headroom` more bits than the high word still fits an i32.
+                let h = self.headroom[k];
+                let ms = (p.m[k].wrapping_shl(l) >> (32 - h)) as i32;
+                let da = (i64::from(ms) * r) >> (30 + h);
                 // |a - a_0| is bounded by the corners' differences: no clamp needed.
                 var[k] = self.var0[k].wrapping_add(da as i32);
             }

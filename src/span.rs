@@ -11,7 +11,7 @@
 
 use crate::Shader;
 use crate::formats::DEPTH_FINE_BITS;
-use crate::setup::{Edge, PlaneValues, Sample, Triangle};
+use crate::setup::{Edge, PlaneValues, Sample, Step, Triangle};
 
 /// How attributes are interpolated along a row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -168,19 +168,18 @@ const RECIP_SMALL: [u32; 32] = {
     t
 };
 
-/// Step per pixel from `a` to `b` over `2^shift` pixels, or over `n < 32`
-/// pixels when `n > 0`, rounded toward zero so the steps never overshoot `b`.
+/// The step per pixel from `a` to `b` over `n` pixels (`n` a power of two
+/// `2^shift` when `n == 0`, else `1 <= n < 32`), as whole units and a 0.32
+/// fraction: carried pixel to pixel it lands within a unit of `b`.
 #[inline(always)]
-fn step(a: i32, b: i32, shift: u32, n: usize) -> i32 {
-    let d = i64::from(b) - i64::from(a);
-    let mag = d.unsigned_abs().min(u64::from(u32::MAX));
-    let s = if n > 1 {
-        (mag * u64::from(RECIP_SMALL[n % 32])) >> 32
-    } else {
-        mag >> shift
+fn step(a: i32, b: i32, shift: u32, n: usize) -> Step {
+    let d = (i64::from(b) - i64::from(a)).clamp(i64::from(i32::MIN), i64::from(i32::MAX));
+    let q = match n {
+        0 => d << (32 - shift),                  // d / 2^shift in 32.32
+        1 => d << 32,                            // d
+        _ => d * i64::from(RECIP_SMALL[n % 32]), // d / n in 32.32 (|d| < 2^31)
     };
-    let s = s.min(i32::MAX as u64) as i32;
-    if d < 0 { -s } else { s }
+    Step::from_fixed(q, 32)
 }
 
 /// Draws the span of `pixels` / `depth` (slices of exactly that span), whose
@@ -272,7 +271,7 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
         } else {
             (a, 0)
         };
-        let mut dv = [0i32; N];
+        let mut dv = [Step::default(); N];
         for k in 0..N {
             dv[k] = step(a.var[k], b.var[k], log2, n);
         }
@@ -293,15 +292,20 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
 
 /// The hot loop: shade `pixels` from `s`, stepping by `dv` and `dz`.
 /// Returns the number of pixels rasterized (before the depth test).
-#[inline(always)]
+///
+/// Kept out of line: inside the big per-triangle function its loop
+/// variables would be spilled to the stack; alone it keeps them in registers.
+#[inline(never)]
 fn fill<S: Shader<N>, const N: usize, const DEPTH: bool>(
     shader: &S,
     pixels: &mut [S::Color],
     depth: &mut [u16],
     mut s: Sample<N>,
-    dv: [i32; N],
+    dv: [Step; N],
     dz: i32,
 ) -> u32 {
+    // Fractions start at one half: each pixel gets the exact linear value rounded.
+    let mut frac = [1u32 << 31; N];
     if DEPTH {
         for (p, d) in pixels.iter_mut().zip(depth.iter_mut()) {
             let z = (s.z >> DEPTH_FINE_BITS) as u16;
@@ -310,7 +314,11 @@ fn fill<S: Shader<N>, const N: usize, const DEPTH: bool>(
                 *p = shader.shade(&s.var);
             }
             for k in 0..N {
-                s.var[k] = s.var[k].wrapping_add(dv[k]);
+                let (f, carry) = frac[k].overflowing_add(dv[k].frac);
+                frac[k] = f;
+                s.var[k] = s.var[k]
+                    .wrapping_add(dv[k].whole)
+                    .wrapping_add(i32::from(carry));
             }
             s.z = s.z.wrapping_add(dz as u32);
         }
@@ -318,7 +326,11 @@ fn fill<S: Shader<N>, const N: usize, const DEPTH: bool>(
         for p in pixels.iter_mut() {
             *p = shader.shade(&s.var);
             for k in 0..N {
-                s.var[k] = s.var[k].wrapping_add(dv[k]);
+                let (f, carry) = frac[k].overflowing_add(dv[k].frac);
+                frac[k] = f;
+                s.var[k] = s.var[k]
+                    .wrapping_add(dv[k].whole)
+                    .wrapping_add(i32::from(carry));
             }
         }
     }

@@ -536,6 +536,21 @@ pub fn texel_fn(scene: Scene) -> Option<TexelFn> {
     })
 }
 
+/// For the noise-based solids, the interpolated point in noise texels (x and
+/// y of the volume): lets [`pixel_info`] measure how far the 1/256 px snap
+/// moves the point, as it does for uv on textured scenes.
+fn solid_texel_fn(scene: Scene) -> Option<TexelFn> {
+    let (scale, offset) = match scene {
+        Scene::Noise => (NOISE_SCALE, NOISE_OFFSET),
+        Scene::Marble => (MARBLE_SCALE, MARBLE_OFFSET),
+        _ => return None,
+    };
+    let (s, o) = (f64s(scale), f64s(offset));
+    Some(Box::new(move |a: &[f64; NATTR]| {
+        [(a[5] * s[0] + o[0]) * 16.0, (a[6] * s[1] + o[1]) * 16.0]
+    }))
+}
+
 /// Renders a case with the core and with the reference (in the same mode,
 /// and for span modes also exactly perspective-correct) and measures it.
 pub fn run(case: &Case) -> Outcome {
@@ -563,6 +578,12 @@ pub fn run(case: &Case) -> Outcome {
             uv = Some(uv_stats(&exact, &candidate, &pi, size, wr));
         }
         info = Some(pi);
+    } else if let Some(texel_of) = solid_texel_fn(case.scene) {
+        // Solids: excuse the pixels where snapping moves the point by more
+        // than 2^-8 noise texel (thin silhouette triangles), like uv above.
+        if case.mode == Interp::Perspective {
+            info = Some(pixel_info(&g, None, &reference, &*texel_of, [None, None]));
+        }
     }
     let (max_abs_contract, worst_contract) =
         max_abs_magnified(&reference, &candidate, info.as_deref(), false);

@@ -16,6 +16,7 @@ use cortex_m_semihosting::{debug, hprintln};
 use embedded_graphics_core::pixelcolor::Rgb565;
 
 use fixel::Framebuffer;
+use fixel::vertex::VertexStage;
 use fixel_scenes::frame::{self, Scenes, Summary};
 
 const TIMER0: *mut u32 = 0x4000_0000 as *mut u32;
@@ -68,6 +69,24 @@ fn main() -> ! {
     let scenes = Scenes::new();
     let build = insns(t0, ticks());
     hprintln!("build_insns={}", build);
+    // The vertex stage alone: transform, outcode and divide every vertex of
+    // sphere_floor once (what a frame pays per vertex before any set-up).
+    {
+        let sf = fixel_scenes::sphere_floor::SphereFloor::new();
+        let mut n = 0u32;
+        let t0 = ticks();
+        if let (Ok(floor), Ok(sphere)) = (sf.floor.mesh(), sf.sphere.mesh()) {
+            let mvp = sf.view_projection.mul(&sf.sphere_model);
+            for (mesh, m) in [(floor, sf.view_projection), (sphere, mvp)] {
+                let mut stage = VertexStage::new(&mesh, &m, W, H);
+                for i in 0..mesh.positions().len() {
+                    n += u32::from(stage.get(i as u16).win.is_some());
+                }
+            }
+        }
+        let t1 = ticks();
+        hprintln!("stage=vertex vertices=642 inside={} insns={}", n, insns(t0, t1));
+    }
     for &scene in frame::SCENES {
         // Full frame: clear and render timed separately.
         let Ok(fb) = Framebuffer::new(&mut fb_px[..], W, H, W) else {
