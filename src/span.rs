@@ -300,37 +300,37 @@ fn fill<S: Shader<N>, const N: usize, const DEPTH: bool>(
     shader: &S,
     pixels: &mut [S::Color],
     depth: &mut [u16],
-    mut s: Sample<N>,
+    s: Sample<N>,
     dv: [Step; N],
     dz: i32,
 ) -> u32 {
-    // Fractions start at one half: each pixel gets the exact linear value rounded.
-    let mut frac = [1u32 << 31; N];
+    // 32.32 accumulators (an `adds`/`adc` pair per step on a 32-bit core),
+    // starting half a unit up: each pixel gets the exact linear value rounded.
+    let mut acc = [0i64; N];
+    let mut inc = [0i64; N];
+    for k in 0..N {
+        acc[k] = (i64::from(s.var[k]) << 32) + (1 << 31);
+        inc[k] = (i64::from(dv[k].whole) << 32) | i64::from(dv[k].frac);
+    }
+    let var = |acc: &[i64; N]| acc.map(|a| (a >> 32) as i32);
     if DEPTH {
+        let mut z = s.z;
         for (p, d) in pixels.iter_mut().zip(depth.iter_mut()) {
-            let z = (s.z >> DEPTH_FINE_BITS) as u16;
-            if z < *d {
-                *d = z;
-                *p = shader.shade(&s.var);
+            let zz = (z >> DEPTH_FINE_BITS) as u16;
+            if zz < *d {
+                *d = zz;
+                *p = shader.shade(&var(&acc));
             }
             for k in 0..N {
-                let (f, carry) = frac[k].overflowing_add(dv[k].frac);
-                frac[k] = f;
-                s.var[k] = s.var[k]
-                    .wrapping_add(dv[k].whole)
-                    .wrapping_add(i32::from(carry));
+                acc[k] = acc[k].wrapping_add(inc[k]);
             }
-            s.z = s.z.wrapping_add(dz as u32);
+            z = z.wrapping_add(dz as u32);
         }
     } else {
         for p in pixels.iter_mut() {
-            *p = shader.shade(&s.var);
+            *p = shader.shade(&var(&acc));
             for k in 0..N {
-                let (f, carry) = frac[k].overflowing_add(dv[k].frac);
-                frac[k] = f;
-                s.var[k] = s.var[k]
-                    .wrapping_add(dv[k].whole)
-                    .wrapping_add(i32::from(carry));
+                acc[k] = acc[k].wrapping_add(inc[k]);
             }
         }
     }
