@@ -10,6 +10,7 @@ here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 out="${1:-$(mktemp -d)}"
 mkdir -p "$out"
+out="$(cd "$out" && pwd)"
 
 (cd "$root" && cargo run --release -q -p fixel-sim -- crc) > "$out/host-crc.txt"
 
