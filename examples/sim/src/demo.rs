@@ -19,8 +19,8 @@ use embedded_graphics::text::{Baseline, Text};
 use embedded_graphics_core::pixelcolor::{Rgb565, Rgb888};
 use embedded_graphics_simulator::{OutputSettings, SimulatorDisplay};
 use fixel::material::{
-    Bilinear, Marble, NOISE_16, NoiseShader, Sampler, SmoothStripes, SphereMap, Stripes, Texture,
-    Textured, ValueNoise, Volume, Wrap,
+    Bilinear, Hermite, Marble, NOISE_16, Nearest, NoiseShader, Sampler, SmoothStripes, SphereMap,
+    Stripes, Texture, Textured, ValueNoise, Volume, Wrap,
 };
 use fixel::{Camera, Cull, DrawOptions, Framebuffer, Interp, Mat4, Mesh, MeshBuf, Stats, draw};
 use image::codecs::gif::{GifEncoder, Repeat};
@@ -63,6 +63,8 @@ pub fn run(a: &DemoArgs) -> Result<()> {
     save(&a.out, "noise.png", &d, &s, ms)?;
     let (d, s, ms) = assets.comparison()?;
     save(&a.out, "affine_vs_perspective.png", &d, &s, ms)?;
+    let (d, s, ms) = assets.filters()?;
+    save(&a.out, "filters.png", &d, &s, ms)?;
     assets.gif(&a.out.join("cube.gif"))?;
     say(format!(
         "demo done in {:.2} s",
@@ -396,6 +398,98 @@ impl Assets {
             (4, " affine (screen space) "),
             (half as i32 + 4, " perspective-correct "),
         ] {
+            let _ = Text::with_baseline(label, Point::new(x, 4), style, Baseline::Top)
+                .draw(&mut display);
+        }
+        Ok((display, stats, best))
+    }
+
+    /// Notes 11.1: a 4 x 4 texture magnified about 24 times on three
+    /// screen-facing quads, nearest (constant per tile), bilinear and
+    /// Hermite (no Mach bands), side by side.
+    fn filters(&self) -> Result<(SimulatorDisplay<Rgb565>, Stats, f64)> {
+        const POS: [[f32; 3]; 4] = [
+            [-1.0, 1.0, 0.0],
+            [-1.0, -1.0, 0.0],
+            [1.0, -1.0, 0.0],
+            [1.0, 1.0, 0.0],
+        ];
+        const UV: [[f32; 2]; 4] = [[0.0, 0.0], [0.0, 1.0], [1.0, 1.0], [1.0, 0.0]];
+        const TRI: [[u16; 3]; 2] = [[0, 1, 2], [0, 2, 3]];
+        let mesh = Mesh::new(&POS, &TRI)
+            .and_then(|m| m.with_uvs(&UV))
+            .map_err(core_err("quad"))?;
+        let third = W / 3;
+        let vp = camera(
+            [0.0, 0.0, 7.0],
+            [0.0, 0.0, 0.0],
+            40.0,
+            third as f32 / H as f32,
+            20.0,
+        )?;
+        let texels: Vec<Rgb565> = (0..16)
+            .map(|i| {
+                let (x, y) = (i % 4, i / 4);
+                Rgb565::from(Rgb888::new(
+                    [20, 240, 60, 200][x],
+                    [30, 90, 220, 250][(x + y) % 4],
+                    [240, 40, 120, 10][y],
+                ))
+            })
+            .collect();
+        let tex = Texture::new(&texels, 4, 4).map_err(core_err("texture"))?;
+        let sampler = Sampler::new(tex).wrap(Wrap::Clamp, Wrap::Clamp);
+        let clear = Rgb565::new(4, 8, 12);
+        let mut display =
+            SimulatorDisplay::with_default_color(Size::new(W as u32, H as u32), clear);
+        let spec = FrameSpec {
+            width: third,
+            height: H,
+            band: H,
+            depth: false,
+            clear,
+        };
+        let opts = DrawOptions::default();
+        let mut best = f64::INFINITY;
+        let mut stats = Stats::default();
+        for _ in 0..3 {
+            let t = Instant::now();
+            stats = Stats::default();
+            for k in 0..3 {
+                let mut target = display.translated(Point::new((k * third) as i32, 0));
+                stats += draw_frame(&mut target, &spec, |fb| match k {
+                    0 => draw(
+                        fb,
+                        &mesh,
+                        &vp,
+                        &Textured::<_, Nearest, Rgb565>::new(sampler),
+                        &opts,
+                    ),
+                    1 => draw(
+                        fb,
+                        &mesh,
+                        &vp,
+                        &Textured::<_, Bilinear, Rgb565>::new(sampler),
+                        &opts,
+                    ),
+                    _ => draw(
+                        fb,
+                        &mesh,
+                        &vp,
+                        &Textured::<_, Hermite, Rgb565>::new(sampler),
+                        &opts,
+                    ),
+                })?;
+            }
+            best = best.min(t.elapsed().as_secs_f64() * 1e3);
+        }
+        let style = MonoTextStyleBuilder::new()
+            .font(&FONT_6X10)
+            .text_color(Rgb565::WHITE)
+            .background_color(Rgb565::BLACK)
+            .build();
+        for (k, label) in [" nearest ", " bilinear ", " Hermite "].iter().enumerate() {
+            let x = (k * third) as i32 + 4;
             let _ = Text::with_baseline(label, Point::new(x, 4), style, Baseline::Top)
                 .draw(&mut display);
         }

@@ -679,6 +679,7 @@ fn demo_writes_every_picture() {
         "stripes.png",
         "noise.png",
         "affine_vs_perspective.png",
+        "filters.png",
     ];
     for name in pngs {
         let p = out.join(name);
@@ -710,6 +711,20 @@ fn demo_writes_every_picture() {
         .filter(|&(x, y)| pixel(&cmp, x, y) != pixel(&cmp, x + 160, y))
         .count();
     assert!(differ > 2000, "{differ}");
+    // Nearest is constant over a magnified texel; bilinear and Hermite are not,
+    // and Hermite is flatter than bilinear near texel centres.
+    let f = read(&out.join("filters.png"));
+    let third = 320 / 3;
+    let row_changes = |x0: u32| {
+        (x0 + 10..x0 + third - 10)
+            .filter(|&x| pixel(&f, x, 120) != pixel(&f, x + 1, 120))
+            .count()
+    };
+    let (n, b, h) = (row_changes(0), row_changes(third), row_changes(2 * third));
+    assert!(
+        n <= 4 && b > 20 && h > 10,
+        "changes along a row: nearest {n}, bilinear {b}, hermite {h}"
+    );
     let bad = t.write("file", "x");
     assert_bad(
         &run(&["demo", "--out", s(&bad.join("sub"))]),
