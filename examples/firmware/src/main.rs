@@ -85,7 +85,11 @@ fn main() -> ! {
             }
         }
         let t1 = ticks();
-        hprintln!("stage=vertex vertices=642 inside={} insns={}", n, insns(t0, t1));
+        hprintln!(
+            "stage=vertex vertices=642 inside={} insns={}",
+            n,
+            insns(t0, t1)
+        );
     }
     for &scene in frame::SCENES {
         // Full frame: clear and render timed separately.
