@@ -2,9 +2,11 @@
 //! `cargo run --release -p fixel-host-tests --bin report [--quick] [--out DIR] [--firmware FILE]`
 //! writes `DIR/speed-vs-error.md`, `DIR/speed-vs-error.png` and the peers'
 //! frames `DIR/peers/*.png` (DIR defaults to `docs`). `--quick` times 3
-//! frames per mode instead of 31 (for CI). Cortex-M4 instructions come from
-//! the firmware's output (`--firmware FILE`, default `DIR/firmware-m4.txt`,
-//! if present).
+//! frames per mode instead of 35 (for CI). Cortex-M4 and Cortex-M0
+//! (ARMv6-M) instructions come from the firmware's QEMU output
+//! (`--firmware FILE`, default `DIR/firmware-m4.txt`, and `--firmware-m0
+//! FILE`, default `firmware-m0.txt` beside the M4 file; each falls back to
+//! the committed `docs/` file when absent).
 
 use fixel::Interp;
 use fixel_host_tests::metrics::Comparison;
@@ -24,6 +26,7 @@ struct Args {
     quick: bool,
     out: PathBuf,
     firmware: Option<PathBuf>,
+    firmware_m0: Option<PathBuf>,
 }
 
 fn args() -> Args {
@@ -31,6 +34,7 @@ fn args() -> Args {
         quick: false,
         out: PathBuf::from("docs"),
         firmware: None,
+        firmware_m0: None,
     };
     let mut it = std::env::args().skip(1);
     while let Some(s) = it.next() {
@@ -38,9 +42,10 @@ fn args() -> Args {
             "--quick" => a.quick = true,
             "--out" => a.out = it.next().map(PathBuf::from).unwrap_or(a.out),
             "--firmware" => a.firmware = it.next().map(PathBuf::from),
+            "--firmware-m0" => a.firmware_m0 = it.next().map(PathBuf::from),
             other => {
                 eprintln!(
-                    "unknown argument {other}; usage: report [--quick] [--out DIR] [--firmware FILE]"
+                    "unknown argument {other}; usage: report [--quick] [--out DIR] [--firmware FILE] [--firmware-m0 FILE]"
                 );
                 std::process::exit(2);
             }
@@ -125,6 +130,16 @@ struct Row {
     timing: Timing,
     err: ModeError,
     m4: Option<f64>,
+    m0: Option<f64>,
+}
+
+/// `path` if it exists, else the committed file of the same name in `docs/`.
+fn existing(path: PathBuf) -> PathBuf {
+    if path.exists() {
+        return path;
+    }
+    let committed = Path::new("docs").join(path.file_name().unwrap_or_default());
+    if committed.exists() { committed } else { path }
 }
 
 fn psnr_str(p: f64) -> String {
@@ -212,7 +227,7 @@ fn plot(
         .iter()
         .map(|(_, t, c)| (t.ns_per_px(), plot_psnr(c.psnr)))
         .collect();
-    let xmax = pts.iter().chain(&peer_pts).map(|p| p.0).fold(1.0, f64::max) * 1.15;
+    let xmax = pts.iter().chain(&peer_pts).map(|p| p.0).fold(1.0, f64::max) * 1.4;
     let xmin = pts
         .iter()
         .chain(&peer_pts)
@@ -225,7 +240,7 @@ fn plot(
         .map(|p| p.1)
         .fold(PSNR_CAP, f64::min)
         .floor()
-        - 2.0;
+        - 4.0;
     let mut chart = ChartBuilder::on(&root)
         .caption(
             "sphere_floor 320x240 on the host: speed against error (up-left is better)",
@@ -283,11 +298,28 @@ fn plot(
                         Interp::Span32 => "s32",
                         Interp::Affine => "aff",
                     };
-                    Text::new(
-                        short.to_string(),
-                        (x, y),
-                        ("sans-serif", 12).into_font().color(&style),
-                    )
+                    // A ladder of label offsets per mode (modes of one filter
+                    // often share a PSNR), bilinear's above its points and the
+                    // others' below, so that no two labels overwrite.
+                    let k = match r.mode.interp {
+                        Interp::Span8 => 1,
+                        Interp::Span16 => 2,
+                        Interp::Span32 => 3,
+                        // Perspective's and affine's points stand apart.
+                        Interp::Perspective | Interp::Affine => 0,
+                    };
+                    let dy = if f == Filter::Bilinear {
+                        -20 - 12 * k
+                    } else {
+                        8 + 12 * k
+                    };
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (6, dy + 6)], style.mix(0.4))
+                        + Text::new(
+                            short.to_string(),
+                            (6, dy),
+                            ("sans-serif", 12).into_font().color(&style),
+                        )
                 }),
         )?;
     }
@@ -319,11 +351,19 @@ fn main() {
     let start = Instant::now();
     let frames: usize = if a.quick { 3 } else { 35 };
     std::fs::create_dir_all(a.out.join("peers")).expect("output folder");
-    let fw_path = a
-        .firmware
-        .clone()
-        .unwrap_or_else(|| a.out.join("firmware-m4.txt"));
+    let fw_path = existing(
+        a.firmware
+            .clone()
+            .unwrap_or_else(|| a.out.join("firmware-m4.txt")),
+    );
+    let m0_path = existing(a.firmware_m0.clone().unwrap_or_else(|| {
+        fw_path
+            .parent()
+            .unwrap_or(Path::new("."))
+            .join("firmware-m0.txt")
+    }));
     let fw = firmware(&fw_path);
+    let fw0 = firmware(&m0_path);
 
     // Reference frames first (the slow part), on the available cores.
     let mut ctx = ErrorCtx::new();
@@ -371,15 +411,19 @@ fn main() {
             covered: r.covered(),
         };
         let err = ctx.measure(mode);
-        let m4 = (mode.scene == SceneId::SphereFloor && mode.format == Format::Rgb565)
-            .then(|| fw.get(&(mode.filter as u8, mode.interp as u8)))
-            .flatten()
-            .map(|&(cov, ins)| ins as f64 / cov.max(1) as f64);
+        let per_px = |fw: &HashMap<(u8, u8), (u64, u64)>| {
+            (mode.scene == SceneId::SphereFloor && mode.format == Format::Rgb565)
+                .then(|| fw.get(&(mode.filter as u8, mode.interp as u8)))
+                .flatten()
+                .map(|&(cov, ins)| ins as f64 / cov.max(1) as f64)
+        };
+        let (m4, m0) = (per_px(&fw), per_px(&fw0));
         rows.push(Row {
             mode,
             timing,
             err,
             m4,
+            m0,
         });
     }
     eprintln!("core modes: {:.1} s", start.elapsed().as_secs_f64());
@@ -409,7 +453,13 @@ fn main() {
     write_png(&a.out.join("peers").join("fixel.png"), &r.rgb());
     eprintln!("peers: {:.1} s", start.elapsed().as_secs_f64());
 
-    let md = markdown(&a, frames, &rows, &peers, &fw_path, !fw.is_empty());
+    let fwi = FirmwareInfo {
+        m4_path: &fw_path,
+        m0_path: &m0_path,
+        have_m4: !fw.is_empty(),
+        have_m0: !fw0.is_empty(),
+    };
+    let md = markdown(&a, frames, &rows, &peers, &fwi);
     let md_path = a.out.join("speed-vs-error.md");
     std::fs::write(&md_path, md).expect("write report");
     if let Err(e) = plot(&a.out.join("speed-vs-error.png"), &rows, &peers) {
@@ -441,13 +491,19 @@ fn verdict(ok: bool) -> &'static str {
     if ok { "**met**" } else { "**missed**" }
 }
 
+struct FirmwareInfo<'a> {
+    m4_path: &'a Path,
+    m0_path: &'a Path,
+    have_m4: bool,
+    have_m0: bool,
+}
+
 fn markdown(
     a: &Args,
     frames: usize,
     rows: &[Row],
     peers: &[(Peer, Timing, Comparison)],
-    fw_path: &Path,
-    have_fw: bool,
+    fwi: &FirmwareInfo<'_>,
 ) -> String {
     let mut s = String::new();
     let rounds = if a.quick { 1 } else { 5 };
@@ -472,9 +528,13 @@ fn markdown(
          (so the span and affine modes' error includes their interpolation error), over pixels covered by both; \
          max abs excludes pixels within 2^-8 of an edge, a depth tie or (nearest) a texel boundary. \
          uv errors are in texels (max over the two axes, modulo the repeat period). \
-         \"span err / bound\" is the measured uv error of span and affine modes against exact perspective beside the largest analytic bound \
-         `d (sqrt r - 1) / (sqrt r + 1)` over the same pixels (d the span's texel extent, r the ratio of h at its ends), \
-         and \"excess\" the largest (error - bound) per pixel (it should not exceed 2^-8 = 0.0039 plus nearest's snapping).\n"
+         \"uv vs exact: err / bound (excess)\" is line 2-3 of the accuracy contract (docs/accuracy.md) measured on these scenes by the code its tests assert with \
+         (`accuracy::pixel_info` and `accuracy::uv_stats`, per draw call, via `perf::error::uv_info`): err is the largest uv error against exact perspective \
+         over pixels away from edges and depth ties; bound is, in span modes, the largest analytic bound `d (sqrt r - 1) / (sqrt r + 1)` of an affine span, \
+         d the span's texel extent (larger axis) and r >= 1 the ratio of h (clip w) at its two knots, taken per pixel on the span of conventions §4 that holds it \
+         (the largest over the row ends possible with edges moved 2^-8 px), and 0 per pixel; excess is the largest (error - bound - allowance) per pixel, \
+         the allowance being 2^-8 texel plus the uv change of the 1/256 px vertex snap at the pixel and its knots: **excess <= 0 means the contract holds**. \
+         Affine mode has no bound (its row ends are affine, not exact): only its error is given.\n"
     );
     let _ = writeln!(
         s,
@@ -500,6 +560,15 @@ fn markdown(
     let t_n = near16.timing.ns_per_px();
     let _ = writeln!(s, "## Targets (sphere_floor, host)\n");
     let _ = writeln!(s, "| target | measured | verdict |\n|---|---|---|");
+    let (mut met, mut missed) = (0, 0);
+    let mut count = |ok: bool| {
+        if ok {
+            met += 1;
+        } else {
+            missed += 1;
+        }
+        verdict(ok)
+    };
     for (p, t, c) in peers {
         let need = match p {
             Peer::Euc => 2.0,
@@ -515,7 +584,7 @@ fn markdown(
             t.ns_per_px(),
             psnr_str(near16.err.comparison.psnr),
             psnr_str(c.psnr),
-            verdict(ratio >= need && err_ok)
+            count(ratio >= need && err_ok)
         );
         let frame_ratio = t.draw_ns / near16.timing.draw_ns;
         let _ = writeln!(
@@ -537,7 +606,7 @@ fn markdown(
                 interp_name(i),
                 format_name(fmt),
                 b / n,
-                verdict(b / n <= 1.6)
+                count(b / n <= 1.6)
             );
             let _ = writeln!(
                 s,
@@ -545,11 +614,16 @@ fn markdown(
                 interp_name(i),
                 format_name(fmt),
                 h / b,
-                verdict(h / b <= 1.2)
+                count(h / b <= 1.2)
             );
         }
     }
-    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "\n**Host targets met: {met}; missed: {missed}** (counting the per-covered-pixel rows; the per-frame rows are for information: \
+         embedded-3dgfx draws only a quarter of the pixels).\n"
+    );
+    firmware_targets(&mut s, rows, fwi);
 
     // Peers.
     let _ = writeln!(
@@ -617,34 +691,37 @@ fn markdown(
 
     // Per-mode tables.
     let _ = writeln!(s, "## Every mode\n");
-    if have_fw {
-        let _ = writeln!(
-            s,
-            "Cortex-M4 instructions per covered pixel: from `{}` (QEMU mps2-an386, the firmware's instruction counts of the full frame \
-             divided by its covered pixels; firmware scenes are sphere_floor in Rgb565).\n",
-            fw_path.display()
-        );
-    } else {
-        let _ = writeln!(
-            s,
-            "Cortex-M4 instructions per pixel: no firmware output was found at `{}` (run the firmware under QEMU and save its output there), so that column is empty.\n",
-            fw_path.display()
-        );
+    for (name, path, have) in [
+        ("Cortex-M4", fwi.m4_path, fwi.have_m4),
+        ("Cortex-M0 (ARMv6-M)", fwi.m0_path, fwi.have_m0),
+    ] {
+        if have {
+            let _ = writeln!(
+                s,
+                "{name} instructions per covered pixel: from `{}` (QEMU, the firmware's instruction count of the full frame incl. vertex stage and set-up, \
+                 divided by its covered pixels; firmware scenes are sphere_floor in Rgb565, so only those rows have them).\n",
+                path.display()
+            );
+        } else {
+            let _ = writeln!(
+                s,
+                "{name} instructions per pixel: no firmware output was found at `{}` (run the firmware under QEMU and save its output there), so that column is empty.\n",
+                path.display()
+            );
+        }
     }
     let _ = writeln!(
         s,
-        "A large positive excess in the span column means the core's span error exceeds the analytic bound. \
-         In the sphere_floor pixels examined when this report was written, it came from triangle rows of 2 pixels in span modes: the second pixel \
-         was stepped by about 1/n of the way to the next knot instead of the whole way (as if the span were n pixels long), while per-pixel and affine modes \
-         were right there (a direct comparison of the core's span16 and per-pixel uv, independent of the bound). \
-         **The bound column is provisional:** its maximum is the same in every span mode, which suggests the bound map misses the floor's pixels; \
-         do not rely on it until that is checked.\n"
+        "The span modes' uv excess is at most a few thousandths of a texel over the contract's allowance or below it (see the column); \
+         the earlier span defects (2-pixel last segments stepped by 1/n, truncated steps) are fixed in the core and the accuracy tests pass. \
+         The large uv max of sphere_floor in every mode, per pixel included, is at the floor's horizon, where cells are a fraction of a pixel tall \
+         and the 1/256 px vertex snap alone moves uv by that much (the allowance above; docs/accuracy.md line 2).\n"
     );
     for scene in SceneId::ALL {
         let _ = writeln!(s, "### {}\n", scene.name());
         let _ = writeln!(
             s,
-            "| filter | interp | format | ns/px | clear us | covered | M4 insns/px | PSNR dB | max abs | uv max | uv p99.9 | span err / bound (excess) |\n|---|---|---|---|---|---|---|---|---|---|---|---|"
+            "| filter | interp | format | ns/px | clear us | covered | M4 insns/px | M0 insns/px | PSNR dB | max abs | uv max | uv p99.9 | uv vs exact: err / bound (excess) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|"
         );
         for f in FILTERS {
             for i in INTERPS {
@@ -659,15 +736,18 @@ fn markdown(
                     } else {
                         ("-".into(), "-".into())
                     };
-                    let span = r.err.span.map_or("-".into(), |sp| {
+                    let u = &r.err.uv;
+                    let span = if i == Interp::Affine {
+                        format!("{:.4} / - (-)", u.max_err)
+                    } else {
                         format!(
                             "{:.4} / {:.4} ({:+.4})",
-                            sp.max_err, sp.max_bound, sp.max_excess
+                            u.max_err, u.max_bound, u.max_excess
                         )
-                    });
+                    };
                     let _ = writeln!(
                         s,
-                        "| {} | {} | {} | {:.2} | {:.0} | {} | {} | {} | {} | {uvm} | {uvp} | {span} |",
+                        "| {} | {} | {} | {:.2} | {:.0} | {} | {} | {} | {} | {} | {uvm} | {uvp} | {span} |",
                         filter_name(f),
                         interp_name(i),
                         format_name(fmt),
@@ -675,6 +755,7 @@ fn markdown(
                         r.timing.clear_ns / 1e3,
                         r.timing.covered,
                         r.m4.map_or("-".into(), |v| format!("{v:.1}")),
+                        r.m0.map_or("-".into(), |v| format!("{v:.1}")),
                         psnr_str(c.psnr),
                         max3(c.max_abs_unexcused),
                     );
@@ -690,4 +771,70 @@ fn markdown(
          cargo bench -p fixel-host-tests                                # criterion: every mode, and the peers\n```"
     );
     s
+}
+
+/// The firmware targets of issue 7 against the QEMU instruction counts.
+fn firmware_targets(s: &mut String, rows: &[Row], fwi: &FirmwareInfo<'_>) {
+    let _ = writeln!(
+        s,
+        "## Targets (Cortex-M, instructions per covered pixel of sphere_floor, Rgb565)\n"
+    );
+    if !fwi.have_m4 && !fwi.have_m0 {
+        let _ = writeln!(s, "No firmware output found: not measured.\n");
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "From `{}` and `{}` (QEMU instruction counts of the whole frame, vertex stage and set-up included).\n",
+        fwi.m4_path.display(),
+        fwi.m0_path.display()
+    );
+    let _ = writeln!(
+        s,
+        "| mode | Cortex-M4 insns/px | M4 target | verdict | Cortex-M0 insns/px | M0 target | verdict |\n|---|---|---|---|---|---|---|"
+    );
+    let targets: [(Filter, Interp, Option<f64>, Option<f64>); 7] = [
+        (Filter::Nearest, Interp::Span16, Some(12.0), Some(25.0)),
+        (Filter::Nearest, Interp::Span8, None, Some(25.0)),
+        (Filter::Nearest, Interp::Perspective, Some(25.0), None),
+        (Filter::Bilinear, Interp::Perspective, Some(30.0), None),
+        (Filter::Bilinear, Interp::Span16, Some(30.0), None),
+        (Filter::Hermite, Interp::Span16, Some(35.0), None),
+        (Filter::Nearest, Interp::Affine, None, None),
+    ];
+    let (mut met, mut missed) = (0, 0);
+    for (f, i, t4, t0) in targets {
+        let r = find(rows, SceneId::SphereFloor, f, i, Format::Rgb565);
+        let mut cell = |v: Option<f64>, t: Option<f64>| -> (String, String, String) {
+            let vs = v.map_or("-".into(), |v| format!("{v:.1}"));
+            match (v, t) {
+                (Some(v), Some(t)) => {
+                    if v <= t {
+                        met += 1;
+                    } else {
+                        missed += 1;
+                    }
+                    (
+                        vs,
+                        format!("<= {t:.0}"),
+                        format!("{} ({:.1}x the target)", verdict(v <= t), v / t),
+                    )
+                }
+                (None, Some(t)) => (vs, format!("<= {t:.0}"), "not measured".into()),
+                _ => (vs, "-".into(), "-".into()),
+            }
+        };
+        let (a, b, c) = cell(r.m4, t4);
+        let (d, e, g) = cell(r.m0, t0);
+        let _ = writeln!(
+            s,
+            "| {} {} | {a} | {b} | {c} | {d} | {e} | {g} |",
+            filter_name(f),
+            interp_name(i)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n**Firmware targets met: {met}; missed: {missed}.** (See README.md for where the instructions go.)\n"
+    );
 }

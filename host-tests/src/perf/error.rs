@@ -1,16 +1,20 @@
 //! Error of each benchmark mode against the `f64` reference drawn exactly
 //! perspective-correct with the same filter (the ideal image, so a span
 //! mode's error includes its interpolation error): colour statistics and
-//! uv error from [`metrics::compare`](crate::metrics::compare), and for span
-//! and affine modes the measured uv error against exact perspective beside
-//! the analytic bound `d (sqrt(r) - 1) / (sqrt(r) + 1)` of the span each
-//! pixel lies in (`d` the span's larger texel extent, `r >= 1` the ratio of
-//! `h` at its ends; conventions §4).
+//! uv error from [`metrics::compare`](crate::metrics::compare), and the
+//! measured uv error against exact perspective beside the accuracy
+//! contract's per-pixel bound, computed by the same code the contract tests
+//! assert with ([`accuracy::pixel_info`] and [`accuracy::uv_stats`], per
+//! draw call): in span modes `d (sqrt(r) - 1) / (sqrt(r) + 1)` of the span
+//! each pixel lies in (`d` the span's larger texel extent, `r >= 1` the
+//! ratio of `h` at its ends; conventions §4), plus the allowance of 2^-8
+//! texel and the 1/256 px snap's uv change.
 
 use super::{DrawData, Filter, H, Mode, PerfScene, Runner, SceneId, W};
-use crate::metrics::{Candidate, Comparison, TOL, Tolerances, compare, texel_diff};
-use crate::reference::clip::{ClipVertex, NATTR, clip_polygon};
-use crate::reference::raster::{is_top_left, orient, signed_area, to_window};
+use crate::accuracy::{self, PixelInfo, UvStats};
+use crate::core::Geometry;
+use crate::metrics::{Candidate, Comparison, Tolerances, compare};
+use crate::reference::clip::NATTR;
 use crate::reference::{
     self, Cull, DrawCall, M4, RefImage, RefMaterial, RefScene, RefTexture, RefVertex, TriId, Wrap,
 };
@@ -71,161 +75,56 @@ pub fn reference_frame(scene: &PerfScene, filter: Filter) -> RefImage {
 
 /// The span length of a mode (`None` per pixel, `u32::MAX` affine: the whole row).
 pub fn span_len(i: Interp) -> Option<u32> {
-    match i {
-        Interp::Perspective => None,
-        Interp::Affine => Some(u32::MAX),
-        Interp::Span8 => Some(8),
-        Interp::Span16 => Some(16),
-        Interp::Span32 => Some(32),
-    }
+    crate::core::span_len(i)
 }
 
-/// Per pixel of `exact` (the scene drawn exactly perspective-correct), the
-/// analytic bound on the texel-coordinate error of its span, spans of `n`
-/// pixels from the first covered pixel of each triangle row (knots at
-/// `x_s, x_s + n, ..., x_e`), on the triangle that wins the pixel;
-/// `NaN` where none does.
-pub fn span_bounds(scene: &PerfScene, n: u32, exact: &RefImage) -> Vec<f64> {
-    let (w, h) = (W as u32, H as u32);
-    let mut out = vec![f64::NAN; exact.len()];
-    for (k, d) in scene.draws.iter().enumerate() {
-        let mvp = M4::from(&d.mvp);
-        for (ti, t) in d.triangles.iter().enumerate() {
-            let id = Some(TriId {
-                draw: k,
-                triangle: ti,
-            });
-            let poly = t.map(|v| {
-                let v = usize::from(v);
-                let p = d.positions[v].map(f64::from);
-                let mut attr = [0.0; NATTR];
-                attr[0] = f64::from(d.uvs[v][0]) * TEX as f64;
-                attr[1] = f64::from(d.uvs[v][1]) * TEX as f64;
-                ClipVertex {
-                    clip: mvp.transform(p),
-                    attr,
-                }
-            });
-            let Some(win) = clip_polygon(&poly)
-                .iter()
-                .map(|v| to_window(v, w, h))
-                .collect::<Option<Vec<_>>>()
-            else {
-                continue;
-            };
-            for f in 1..win.len().saturating_sub(1) {
-                let mut v = [win[0], win[f], win[f + 1]];
-                let a = signed_area(v.map(|v| [v.x, v.y]));
-                // Front faces have negative area in window coordinates (y down).
-                if a >= 0.0 || !a.is_finite() {
-                    continue;
-                }
-                v.swap(1, 2);
-                let pos = |k: usize| [v[k].x, v[k].y];
-                let tl = [0, 1, 2].map(|k| is_top_left(pos((k + 1) % 3), pos((k + 2) % 3)));
-                let edges =
-                    |q: [f64; 2]| [0, 1, 2].map(|k| orient(pos((k + 1) % 3), pos((k + 2) % 3), q));
-                let covers = |e: &[f64; 3]| (0..3).all(|k| e[k] > 0.0 || (e[k] == 0.0 && tl[k]));
-                // (s, t, h) exactly at a pixel centre.
-                let at = |x: u32, yc: f64| {
-                    let e = edges([f64::from(x) + 0.5, yc]);
-                    let wgt = [0, 1, 2].map(|k| e[k] * v[k].inv_h);
-                    let sum = wgt[0] + wgt[1] + wgt[2];
-                    let b = wgt.map(|x| x / sum);
-                    let s = b[0] * v[0].attr[0] + b[1] * v[1].attr[0] + b[2] * v[2].attr[0];
-                    let t = b[0] * v[0].attr[1] + b[1] * v[1].attr[1] + b[2] * v[2].attr[1];
-                    [s, t, (e[0] + e[1] + e[2]) / sum]
-                };
-                let xs = v.map(|v| v.x);
-                let ys = v.map(|v| v.y);
-                let range = |lo: f64, hi: f64, n: u32| -> Option<(u32, u32)> {
-                    let lo = (lo - 0.5).ceil().max(0.0);
-                    let hi = (hi - 0.5).floor().min(f64::from(n) - 1.0);
-                    (lo <= hi).then_some((lo as u32, hi as u32))
-                };
-                let (Some((x0, x1)), Some((y0, y1))) = (
-                    range(xs[0].min(xs[1]).min(xs[2]), xs[0].max(xs[1]).max(xs[2]), w),
-                    range(ys[0].min(ys[1]).min(ys[2]), ys[0].max(ys[1]).max(ys[2]), h),
-                ) else {
-                    continue;
-                };
-                for py in y0..=y1 {
-                    let yc = f64::from(py) + 0.5;
-                    let inside = |px: u32| covers(&edges([f64::from(px) + 0.5, yc]));
-                    let Some(first) = (x0..=x1).find(|&px| inside(px)) else {
-                        continue;
-                    };
-                    let last = (first..=x1).rev().find(|&px| inside(px)).unwrap_or(first);
-                    let mut k0 = first;
-                    loop {
-                        let k1 = k0.saturating_add(n).min(last);
-                        let (a0, a1) = (at(k0, yc), at(k1, yc));
-                        let dd = (a1[0] - a0[0]).abs().max((a1[1] - a0[1]).abs());
-                        let r = (a0[2] / a1[2]).max(a1[2] / a0[2]);
-                        let sr = r.sqrt();
-                        let bound = dd * (sr - 1.0) / (sr + 1.0);
-                        for px in k0..=k1 {
-                            let i = exact.index(px, py);
-                            if exact.tri[i] == id {
-                                // A knot belongs to two spans: keep the larger bound.
-                                out[i] = if out[i].is_nan() {
-                                    bound
-                                } else {
-                                    out[i].max(bound)
-                                };
-                            }
-                        }
-                        if k1 == last {
-                            break;
-                        }
-                        k0 = k1;
-                    }
-                }
+/// One draw call of a benchmark scene as the accuracy code's [`Geometry`]
+/// (same tables and `f32` matrix, back faces culled, depth on).
+pub fn draw_geometry(d: &DrawData) -> Geometry {
+    let mut g = Geometry::new(W as u32, H as u32)
+        .with_mvp(d.mvp)
+        .with_cull(fixel::Cull::Back)
+        .with_depth(true);
+    g.positions = d.positions.clone();
+    g.uvs = d.uvs.clone();
+    g.triangles = d.triangles.clone();
+    g
+}
+
+/// Per pixel of `exact` (the draws drawn exactly perspective-correct, in
+/// order, as one frame), what the accuracy contract knows about it
+/// ([`accuracy::pixel_info`], the code `tests/accuracy_contract.rs` asserts
+/// with): the texel gradient, the 1/256 px snap's uv change and, for spans
+/// of `n` pixels (`Some(u32::MAX)`: one span per row), the bound
+/// `d (sqrt(r) - 1) / (sqrt(r) + 1)` of the pixel's span on the triangle
+/// that wins it. `pixel_info` reads one draw call, so each draw is measured
+/// on a copy of `exact` whose winner labels keep only that draw's
+/// triangles (as draw 0); a pixel takes the figures of the draw that wins
+/// it. `size` and `wrap` describe the texture.
+pub fn uv_info(
+    draws: &[Geometry],
+    n: Option<u32>,
+    exact: &RefImage,
+    size: [usize; 2],
+    wrap: [Wrap; 2],
+) -> Vec<Option<PixelInfo>> {
+    let (w, h) = (size[0] as f64, size[1] as f64);
+    let texel_of = move |a: &[f64; NATTR]| [a[0] * w, a[1] * h];
+    let period = [0, 1].map(|k| wrap[k].period(size[k]));
+    let mut out: Vec<Option<PixelInfo>> = vec![None; exact.len()];
+    for (k, g) in draws.iter().enumerate() {
+        let mut own = exact.clone();
+        for t in &mut own.tri {
+            *t = t.filter(|t| t.draw == k).map(|t| TriId { draw: 0, ..t });
+        }
+        let info = accuracy::pixel_info(g, n, &own, &texel_of, period);
+        for (o, p) in out.iter_mut().zip(info) {
+            if o.is_none() {
+                *o = p;
             }
         }
     }
     out
-}
-
-/// Span error against the bound.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SpanStats {
-    /// Pixels measured (both uvs, not near an edge or a depth tie).
-    pub samples: usize,
-    /// Largest uv error in texels (core in this mode against exact perspective).
-    pub max_err: f64,
-    /// Largest analytic bound over the measured pixels.
-    pub max_bound: f64,
-    /// Largest `error - bound` over the measured pixels.
-    pub max_excess: f64,
-}
-
-/// The core's uv error against `exact`, beside `bounds`.
-pub fn span_stats(exact: &RefImage, cand: &Candidate, bounds: &[f64]) -> SpanStats {
-    let mut st = SpanStats {
-        samples: 0,
-        max_err: 0.0,
-        max_bound: 0.0,
-        max_excess: f64::NEG_INFINITY,
-    };
-    let Some(cuv) = &cand.uv else { return st };
-    let n = TEX as f64;
-    for i in 0..exact.len() {
-        let (Some(c), Some(r)) = (cuv[i], exact.uv[i]) else {
-            continue;
-        };
-        if exact.edge_dist[i] < TOL || exact.depth_gap[i] < 1.0 || bounds[i].is_nan() {
-            continue;
-        }
-        let e = (0..2)
-            .map(|k| texel_diff(c[k] * n, r[k] * n, Some(n)).abs())
-            .fold(0.0, f64::max);
-        st.samples += 1;
-        st.max_err = st.max_err.max(e);
-        st.max_bound = st.max_bound.max(bounds[i]);
-        st.max_excess = st.max_excess.max(e - bounds[i]);
-    }
-    st
 }
 
 /// A pixel of the probe target: the varyings the core interpolated there.
@@ -303,8 +202,14 @@ pub fn candidate(
 pub struct ModeError {
     /// Against the exact reference with the same filter.
     pub comparison: Comparison,
-    /// Span and affine modes: measured uv error against exact perspective and the bound.
-    pub span: Option<SpanStats>,
+    /// uv against exact perspective, by [`accuracy::uv_stats`] on the
+    /// per-pixel figures of [`uv_info`]: in span modes beside the span bound
+    /// (`max_excess` is the largest error - bound - allowance, the
+    /// allowance 2^-8 texel plus the snap's uv change; <= 0 meets line 3 of
+    /// docs/accuracy.md), per pixel beside bound 0 (line 2); in affine mode
+    /// only the error means something (no bound: the core's affine row ends
+    /// are not exact).
+    pub uv: UvStats,
 }
 
 type UvKey = (SceneId, u8, u8);
@@ -314,7 +219,7 @@ type UvKey = (SceneId, u8, u8);
 pub struct ErrorCtx {
     scenes: HashMap<SceneId, PerfScene>,
     exact: HashMap<(SceneId, u8), RefImage>,
-    bounds: HashMap<(SceneId, u32), Vec<f64>>,
+    info: HashMap<(SceneId, Option<u32>), Vec<Option<PixelInfo>>>,
     uv: HashMap<UvKey, Vec<Option<[f64; 2]>>>,
 }
 
@@ -380,19 +285,30 @@ impl ErrorCtx {
             self.uv.insert(key, uv);
         }
         let cand = candidate(&r.rgb(), r.coverage(), Some(self.uv[&key].clone()));
-        let n = span_len(mode.interp);
+        // Affine: no span bound (measured as per pixel, bound 0).
+        let n = span_len(mode.interp).filter(|_| mode.interp != Interp::Affine);
         self.exact(mode.scene, mode.filter);
-        if let Some(n) = n
-            && !self.bounds.contains_key(&(mode.scene, n))
-        {
+        if !self.info.contains_key(&(mode.scene, n)) {
+            // The winner labels do not depend on the filter.
             let exact = &self.exact[&(mode.scene, fkey(mode.filter))];
-            let b = span_bounds(&self.scenes[&mode.scene], n, exact);
-            self.bounds.insert((mode.scene, n), b);
+            let draws: Vec<Geometry> = self.scenes[&mode.scene]
+                .draws
+                .iter()
+                .map(draw_geometry)
+                .collect();
+            let info = uv_info(&draws, n, exact, [TEX, TEX], [Wrap::Repeat; 2]);
+            self.info.insert((mode.scene, n), info);
         }
         let exact = &self.exact[&(mode.scene, fkey(mode.filter))];
         let comparison = compare(exact, &cand, &Tolerances::default());
-        let span = n.map(|n| span_stats(exact, &cand, &self.bounds[&(mode.scene, n)]));
-        ModeError { comparison, span }
+        let uv = accuracy::uv_stats(
+            exact,
+            &cand,
+            &self.info[&(mode.scene, n)],
+            [TEX, TEX],
+            [Wrap::Repeat; 2],
+        );
+        ModeError { comparison, uv }
     }
 
     /// Compares a peer's frame of `sphere_floor` (nearest) with the reference.
@@ -403,5 +319,57 @@ impl ErrorCtx {
             &candidate(rgb, covered, None),
             &Tolerances::default(),
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::accuracy::{Case, Scene, geometry, ref_material, run};
+
+    /// The report's uv figures equal the accuracy contract's on the
+    /// contract's cube (nearest, span16), drawn as one call and split in two.
+    #[test]
+    fn uv_figures_equal_the_contract_on_the_cube() {
+        let case = Case {
+            scene: Scene::Cube,
+            filter: Some(reference::Filter::Nearest),
+            mode: Interp::Span16,
+        };
+        let o = run(&case);
+        let want = o.uv.expect("cube has uv");
+        let g = geometry(Scene::Cube);
+        let mat = ref_material(Scene::Cube, case.filter);
+        let size = [8, 8];
+        let wrap = [Wrap::Repeat; 2];
+        let one = g.ref_scene(mat.clone(), Interp::Perspective).render();
+        let info = uv_info(std::slice::from_ref(&g), Some(16), &one, size, wrap);
+        let got = accuracy::uv_stats(&one, &o.candidate, &info, size, wrap);
+        assert_eq!(got, want);
+        // Two draw calls (triangles 0..6 and 6..12) give the same figures.
+        let (mut a, mut b) = (g.clone(), g.clone());
+        a.triangles.truncate(6);
+        b.triangles.drain(..6);
+        let two = RefScene::new(g.width, g.height)
+            .with_depth(true)
+            .with_interp(reference::Interp::Perspective)
+            .draw(a.ref_draw(mat.clone()))
+            .draw(b.ref_draw(mat))
+            .render();
+        let info2 = uv_info(&[a, b], Some(16), &two, size, wrap);
+        let got2 = accuracy::uv_stats(&two, &o.candidate, &info2, size, wrap);
+        println!(
+            "cube nearest span16: measured max {:.5} texel, largest span bound {:.5}, max over bound + allowance {:+.5} (contract {:.5} / {:.5} / {:+.5})",
+            got2.max_err,
+            got2.max_bound,
+            got2.max_excess,
+            want.max_err,
+            want.max_bound,
+            want.max_excess
+        );
+        assert_eq!(got2.samples, want.samples);
+        assert_eq!(got2.max_err, want.max_err);
+        assert_eq!(got2.max_bound, want.max_bound);
+        assert_eq!(got2.max_excess, want.max_excess);
     }
 }
