@@ -6,6 +6,46 @@
 // Loops over the N varyings index several arrays in step; indices read best there.
 #![allow(clippy::needless_range_loop)]
 //! fixel: texture-mapped triangle meshes in fixed point, for microcontrollers.
+//!
+//! `no_std`, no `alloc`, no `unsafe`; the framebuffer, the depth buffer and
+//! the mesh tables are the caller's slices. Per-pixel work is integer only,
+//! with no divide instruction, and gives the same bits on every target.
+//!
+//! ```text
+//! Mesh + Camera -> vertex  transform, outcode, divide (cached per vertex)
+//!               -> clip    near/far and guard-band planes, homogeneous space
+//!               -> setup   snap to 1/256 px, cull, exact edge functions,
+//!                          integer planes for 1/h, a/h and depth
+//!               -> span    exact row bounds, spans stepped (perspective per
+//!                          pixel, every 8/16/32 pixels, or affine)
+//!               -> material texture tables, 3-D arrays, stripes, sphere map
+//!               -> target  the caller's slices; bands; DrawTarget adapter
+//! ```
+//!
+//! ```
+//! use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
+//! use fixel::material::{Texture, Unfiltered};
+//! use fixel::{Camera, Cull, DrawOptions, Framebuffer, Interp, Mat4, MeshBuf, draw};
+//!
+//! # fn main() -> Result<(), fixel::Error> {
+//! static TEXELS: [Rgb565; 4] = [Rgb565::RED, Rgb565::GREEN, Rgb565::BLUE, Rgb565::WHITE];
+//! let cube = MeshBuf::<24, 12>::cube()?;
+//! let camera = Camera::look_at_perspective(
+//!     [2.0, 2.0, 4.0], [0.0; 3], [0.0, 1.0, 0.0], 60.0, 320.0 / 240.0, 0.5, 50.0,
+//! )?;
+//! let shader = Unfiltered::new(Texture::new(&TEXELS, 2, 2)?.into());
+//!
+//! let mut pixels = [Rgb565::BLACK; 320 * 240]; // your framebuffer
+//! let mut depth = [0u16; 320 * 240]; // optional
+//! let mut fb = Framebuffer::new(&mut pixels, 320, 240, 320)?.with_depth(&mut depth)?;
+//! fb.clear(Rgb565::BLACK);
+//! let opts = DrawOptions { interp: Interp::Span16, cull: Cull::Back };
+//! let mvp = camera.view_projection().mul(&Mat4::rotate_y(0.5));
+//! let stats = draw(&mut fb, &cube.mesh()?, &mvp, &shader, &opts);
+//! assert!(stats.pixels > 10_000);
+//! # Ok(())
+//! # }
+//! ```
 
 pub mod bins;
 pub mod builder;
