@@ -15,9 +15,9 @@ use embedded_graphics_core::pixelcolor::{PixelColor, Rgb888};
 /// * [`Shader::triangle`] runs once per triangle with its three corners and
 ///   gives each corner's varyings. It may reduce values by a common offset
 ///   (a texture's repeat period, say) so that large coordinates keep their
-///   precision; differences between corners are taken in `i64`, and the
-///   varyings of every pixel lie between those of the corners (within
-///   rounding).
+///   precision. The varyings of every pixel lie between those of the
+///   corners (within rounding), provided the corners of one triangle differ
+///   by less than 2^31 (the span modes step in 32.32).
 /// * [`Shader::shade`] runs once per covered pixel.
 ///
 /// ```
