@@ -7,7 +7,7 @@
 #![allow(clippy::needless_range_loop)]
 //! fixel: texture-mapped triangle meshes in fixed point, for microcontrollers.
 //!
-//! `no_std`, no `alloc`, no `unsafe`; the framebuffer, the depth buffer and
+//! `no_std`, no `alloc`, `forbid(unsafe_code)`; the framebuffer, the depth buffer and
 //! the mesh tables are the caller's slices. Per-pixel work is integer only,
 //! with no divide instruction, and gives the same bits on every target.
 //!

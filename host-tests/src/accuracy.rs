@@ -769,19 +769,7 @@ pub fn pixel_info(
             draw: 0,
             triangle: ti,
         });
-        let poly = corners.map(|c| ClipVertex {
-            clip: mvp.transform(c.position),
-            attr: [
-                c.uv[0],
-                c.uv[1],
-                f64::from(c.color[0]),
-                f64::from(c.color[1]),
-                f64::from(c.color[2]),
-                c.position[0],
-                c.position[1],
-                c.position[2],
-            ],
-        });
+        let poly = corners.map(|c| ClipVertex::from_vertex(&mvp, &c));
         let clipped = clip_polygon(&poly);
         let Some(win) = clipped
             .iter()

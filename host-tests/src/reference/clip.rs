@@ -21,6 +21,26 @@ pub struct ClipVertex {
     pub attr: [f64; NATTR],
 }
 
+impl ClipVertex {
+    /// Vertex `c` transformed by `mvp`, its attributes packed in the order
+    /// above.
+    pub fn from_vertex(mvp: &super::matrix::M4, c: &super::scene::RefVertex) -> ClipVertex {
+        ClipVertex {
+            clip: mvp.transform(c.position),
+            attr: [
+                c.uv[0],
+                c.uv[1],
+                f64::from(c.color[0]),
+                f64::from(c.color[1]),
+                f64::from(c.color[2]),
+                c.position[0],
+                c.position[1],
+                c.position[2],
+            ],
+        }
+    }
+}
+
 /// Signed distances of `c` to the clip planes (inside when `>= 0`).
 fn plane_dist(plane: usize, c: &[f64; 4]) -> f64 {
     let [x, y, z, h] = *c;

@@ -305,19 +305,7 @@ pub fn render(scene: &RefScene) -> RefImage {
         f.img.filters[di] = super::shade::material_filter(&draw.material);
         let mvp = draw.view_projection.mul(&draw.model);
         for (ti, corners) in draw.triangles.iter().enumerate() {
-            let poly = corners.map(|c| ClipVertex {
-                clip: mvp.transform(c.position),
-                attr: [
-                    c.uv[0],
-                    c.uv[1],
-                    f64::from(c.color[0]),
-                    f64::from(c.color[1]),
-                    f64::from(c.color[2]),
-                    c.position[0],
-                    c.position[1],
-                    c.position[2],
-                ],
-            });
+            let poly = corners.map(|c| ClipVertex::from_vertex(&mvp, &c));
             let clipped = clip_polygon(&poly);
             let Some(win) = clipped
                 .iter()
