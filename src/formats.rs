@@ -107,13 +107,6 @@ impl Recip {
         }
     }
 
-    /// `a / x` in 1.30 (`a * 2^30 / x`), for `a <= x < 2^31`.
-    #[inline]
-    pub fn ratio30(self, a: u32) -> u64 {
-        let p = u64::from(a) * u64::from(self.mant);
-        p >> (self.shift - 30).min(63)
-    }
-
     /// `a / x` for `a < 2^32`, rounded toward zero (within a few units of
     /// the last place when the quotient is large).
     #[inline]

@@ -346,32 +346,22 @@ pub struct Triangle<const N: usize> {
 /// Per-pixel steps along a row of a screen-linear interpolation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Linear<const N: usize> {
-    /// Varyings' change per pixel (valid when the triangle was set up affine),
-    /// as whole units and a 0.32 fraction.
+    /// Varyings' change per pixel (valid when the triangle was set up affine).
     pub dv: [Step; N],
     /// Depth's change per pixel, in [`DepthFine`] units.
     pub dz: i32,
 }
 
-/// A per-pixel step of a varying: `whole + frac / 2^32` units, with
-/// `frac` carried pixel to pixel so linear interpolation stays within half a
-/// unit over any number of pixels.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct Step {
-    /// Whole units (the floor of the step).
-    pub whole: i32,
-    /// Fraction of a unit, 0.32.
-    pub frac: u32,
-}
+/// A per-pixel step of a varying in 32.32 fixed point (whole units in the
+/// high word, a fraction in the low word), added pixel to pixel so linear
+/// interpolation stays within half a unit over any number of pixels.
+pub type Step = i64;
 
-impl Step {
-    /// The step of `v` units per pixel with `bits` fractional bits (`bits <= 32`).
-    pub fn from_fixed(v: i64, bits: u32) -> Step {
-        Step {
-            whole: (v >> bits).clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32,
-            frac: ((v << (32 - bits)) & 0xFFFF_FFFF) as u32,
-        }
-    }
+/// The [`Step`] of `v` units per pixel given with `bits` fractional bits
+/// (`bits <= 32`), its whole part saturated to the `i32` range.
+pub fn step_from_fixed(v: i64, bits: u32) -> Step {
+    let whole = (v >> bits).clamp(i64::from(i32::MIN), i64::from(i32::MAX));
+    (whole << 32) | ((v << (32 - bits)) & 0xFFFF_FFFF)
 }
 
 /// Values at one pixel: varyings and depth (rounding offset included).
@@ -475,7 +465,7 @@ pub fn setup<const N: usize>(
             as i32
     };
     let linear = Linear {
-        dv: m.map(|p| Step::from_fixed(p.step_x(), M_BITS)),
+        dv: m.map(|p| step_from_fixed(p.step_x(), M_BITS)),
         dz: round(z.step_x(), fine),
     };
     Ok(Triangle {

@@ -11,7 +11,7 @@
 
 use crate::Shader;
 use crate::formats::DEPTH_FINE_BITS;
-use crate::setup::{Edge, PlaneValues, Sample, Step, Triangle};
+use crate::setup::{Edge, PlaneValues, Sample, Step, Triangle, step_from_fixed};
 
 /// How attributes are interpolated along a row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -179,11 +179,12 @@ fn step(a: i32, b: i32, shift: u32, n: usize) -> Step {
         1 => d << 32,                            // d
         _ => d * i64::from(RECIP_SMALL[n % 32]), // d / n in 32.32 (|d| < 2^31)
     };
-    Step::from_fixed(q, 32)
+    step_from_fixed(q, 32)
 }
 
 /// Draws the span of `pixels` / `depth` (slices of exactly that span), whose
-/// first pixel has plane values `start`. Returns the number of pixels rasterized.
+/// first pixel has plane values `start`. Returns the number of pixels
+/// rasterized (before the depth test): the span's length.
 #[inline]
 pub fn draw_row<S, const N: usize, const DEPTH: bool>(
     tri: &Triangle<N>,
@@ -196,17 +197,23 @@ pub fn draw_row<S, const N: usize, const DEPTH: bool>(
 where
     S: Shader<N>,
 {
+    let n = pixels.len() as u32;
     let log2 = match interp {
-        Interp::Perspective => return per_pixel::<S, N, DEPTH>(tri, shader, start, pixels, depth),
+        Interp::Perspective => {
+            per_pixel::<S, N, DEPTH>(tri, shader, start, pixels, depth);
+            return n;
+        }
         Interp::Affine => {
             let a = tri.resolve(start);
-            return fill::<S, N, DEPTH>(shader, pixels, depth, a, tri.linear.dv, tri.linear.dz);
+            fill::<S, N, DEPTH>(shader, pixels, depth, a, tri.linear.dv, tri.linear.dz);
+            return n;
         }
         Interp::Span8 => 3,
         Interp::Span16 => 4,
         Interp::Span32 => 5,
     };
-    segments::<S, N, DEPTH>(tri, shader, log2, start, pixels, depth)
+    segments::<S, N, DEPTH>(tri, shader, log2, start, pixels, depth);
+    n
 }
 
 /// Exact perspective at every pixel: the planes step right by exact
@@ -218,7 +225,7 @@ fn per_pixel<S: Shader<N>, const N: usize, const DEPTH: bool>(
     start: &PlaneValues<N>,
     pixels: &mut [S::Color],
     depth: &mut [u16],
-) -> u32 {
+) {
     let mut p = *start;
     let d = tri.steps(1);
     if DEPTH {
@@ -237,7 +244,6 @@ fn per_pixel<S: Shader<N>, const N: usize, const DEPTH: bool>(
             p.add(&d);
         }
     }
-    pixels.len() as u32
 }
 
 /// Exact values at the endpoints of segments of `1 << log2` pixels and at
@@ -250,10 +256,9 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
     start: &PlaneValues<N>,
     pixels: &mut [S::Color],
     depth: &mut [u16],
-) -> u32 {
+) {
     let len_all = pixels.len();
     let seg = 1usize << log2;
-    let mut written = 0;
     let mut p = *start;
     let d = tri.steps(seg as i64);
     let mut a: Sample<N> = tri.resolve(&p);
@@ -271,7 +276,7 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
         } else {
             (a, 0)
         };
-        let mut dv = [Step::default(); N];
+        let mut dv = [0; N];
         for k in 0..N {
             dv[k] = step(a.var[k], b.var[k], log2, n);
         }
@@ -282,16 +287,14 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
             &mut []
         };
         if let Some(p) = pixels.get_mut(start..end) {
-            written += fill::<S, N, DEPTH>(shader, p, d, a, dv, tri.linear.dz);
+            fill::<S, N, DEPTH>(shader, p, d, a, dv, tri.linear.dz);
         }
         a = b;
         start = end;
     }
-    written
 }
 
 /// The hot loop: shade `pixels` from `s`, stepping by `dv` and `dz`.
-/// Returns the number of pixels rasterized (before the depth test).
 ///
 /// Kept out of line: inside the big per-triangle function its loop
 /// variables would be spilled to the stack; alone it keeps them in registers.
@@ -303,15 +306,10 @@ fn fill<S: Shader<N>, const N: usize, const DEPTH: bool>(
     s: Sample<N>,
     dv: [Step; N],
     dz: i32,
-) -> u32 {
+) {
     // 32.32 accumulators (an `adds`/`adc` pair per step on a 32-bit core),
     // starting half a unit up: each pixel gets the exact linear value rounded.
-    let mut acc = [0i64; N];
-    let mut inc = [0i64; N];
-    for k in 0..N {
-        acc[k] = (i64::from(s.var[k]) << 32) + (1 << 31);
-        inc[k] = (i64::from(dv[k].whole) << 32) | i64::from(dv[k].frac);
-    }
+    let mut acc = s.var.map(|v| (i64::from(v) << 32) + (1 << 31));
     let var = |acc: &[i64; N]| acc.map(|a| (a >> 32) as i32);
     if DEPTH {
         let mut z = s.z;
@@ -322,7 +320,7 @@ fn fill<S: Shader<N>, const N: usize, const DEPTH: bool>(
                 *p = shader.shade(&var(&acc));
             }
             for k in 0..N {
-                acc[k] = acc[k].wrapping_add(inc[k]);
+                acc[k] = acc[k].wrapping_add(dv[k]);
             }
             z = z.wrapping_add(dz as u32);
         }
@@ -330,9 +328,8 @@ fn fill<S: Shader<N>, const N: usize, const DEPTH: bool>(
         for p in pixels.iter_mut() {
             *p = shader.shade(&var(&acc));
             for k in 0..N {
-                acc[k] = acc[k].wrapping_add(inc[k]);
+                acc[k] = acc[k].wrapping_add(dv[k]);
             }
         }
     }
-    pixels.len() as u32
 }
