@@ -154,8 +154,17 @@ impl<const V: usize, const T: usize> MeshBuf<V, T> {
     /// vertices duplicated so each has its own uv. Vertex `(i, j)` sits at
     /// `phi = pi j / seg_v`, `theta = 2 pi i / seg_u`, position
     /// `(sin phi cos theta, cos phi, sin phi sin theta)`, uv `(i / seg_u, j / seg_v)`
-    /// (the sphere map of notes 11.2); triangles `(a, c, b)`, `(b, c, d)`
-    /// counter-clockwise from outside; those at the poles have zero area.
+    /// (the sphere map of notes 11.2). With `a = j (seg_u + 1) + i`, `b = a + 1`,
+    /// `c = a + seg_u + 1` and `d = c + 1` the triangles of a cell are
+    /// `(a, b, c)` and `(b, d, c)`: counter-clockwise seen from outside, so
+    /// their normals point away from the centre and [`Cull::Back`](crate::Cull)
+    /// keeps the outside. Those at the poles have zero area.
+    ///
+    /// The seam and pole vertices are duplicated for their uv but share
+    /// their positions bit for bit (the seam column `i = seg_u` reuses the
+    /// sine and cosine of `i = 0`, the poles are exactly `(0, +-1, 0)`), so
+    /// the sphere is watertight: no pixel along the seam or around a pole is
+    /// drawn twice or missed.
     pub fn uv_sphere(seg_u: u16, seg_v: u16) -> Result<Self, Error> {
         let mut m = Self::new();
         m.add_uv_sphere(seg_u, seg_v, [1.0, 1.0])?;
@@ -181,15 +190,27 @@ impl<const V: usize, const T: usize> MeshBuf<V, T> {
         let pi = core::f32::consts::PI;
         for j in 0..=seg_v {
             let phi = pi * f32::from(j) / f32::from(seg_v);
-            let (sp, cp) = fmath::sin_cos(phi);
+            // The poles exactly: sin(pi) in f32 is not 0, and a pole ring of
+            // radius 1e-7 would snap apart seen up close.
+            let (sp, cp) = match j {
+                0 => (0.0, 1.0),
+                j if j == seg_v => (0.0, -1.0),
+                _ => fmath::sin_cos(phi),
+            };
             for i in 0..=seg_u {
-                let theta = 2.0 * pi * f32::from(i) / f32::from(seg_u);
+                // The seam column repeats column 0 bit for bit.
+                let theta = 2.0 * pi * f32::from(i % seg_u) / f32::from(seg_u);
                 let (st, ct) = fmath::sin_cos(theta);
                 let uv = [
                     uv_scale[0] * f32::from(i) / f32::from(seg_u),
                     uv_scale[1] * f32::from(j) / f32::from(seg_v),
                 ];
-                self.push_vertex([sp * ct, cp, sp * st], uv)?;
+                let p = if sp == 0.0 {
+                    [0.0, cp, 0.0]
+                } else {
+                    [sp * ct, cp, sp * st]
+                };
+                self.push_vertex(p, uv)?;
             }
         }
         let row = seg_u + 1;
@@ -197,8 +218,8 @@ impl<const V: usize, const T: usize> MeshBuf<V, T> {
             for i in 0..seg_u {
                 let a = base + j * row + i;
                 let (b, c) = (a + 1, a + row);
-                self.push_triangle([a, c, b])?;
-                self.push_triangle([b, c, c + 1])?;
+                self.push_triangle([a, b, c])?;
+                self.push_triangle([b, c + 1, c])?;
             }
         }
         Ok(())
@@ -242,5 +263,96 @@ impl<const V: usize, const T: usize> MeshBuf<V, T> {
             self.push_triangle([tl, br, tr])?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sub(a: [f32; 3], b: [f32; 3]) -> [f64; 3] {
+        [0, 1, 2].map(|k| f64::from(a[k]) - f64::from(b[k]))
+    }
+
+    /// Normal `(p1 - p0) x (p2 - p0)` of every triangle with non-zero area,
+    /// with its centroid.
+    fn normals<const V: usize, const T: usize>(
+        m: &MeshBuf<V, T>,
+    ) -> ([usize; 2], Vec<([f64; 3], [f64; 3])>) {
+        let mesh = m.mesh().unwrap();
+        let mut out = Vec::new();
+        let mut zero = 0;
+        for t in mesh.indices() {
+            let p = t.map(|i| mesh.positions()[usize::from(i)]);
+            let (u, v) = (sub(p[1], p[0]), sub(p[2], p[0]));
+            let n = [
+                u[1] * v[2] - u[2] * v[1],
+                u[2] * v[0] - u[0] * v[2],
+                u[0] * v[1] - u[1] * v[0],
+            ];
+            let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+            if len < 1e-9 {
+                zero += 1;
+                continue;
+            }
+            let c = [0, 1, 2].map(|k| p.iter().map(|q| f64::from(q[k])).sum::<f64>() / 3.0);
+            out.push((n.map(|x| x / len), c));
+        }
+        ([mesh.len(), zero], out)
+    }
+
+    extern crate std;
+    use std::vec::Vec;
+
+    #[test]
+    fn sphere_and_cube_normals_point_away_from_the_centre() {
+        let sphere = MeshBuf::<561, 1024>::uv_sphere(32, 16).unwrap();
+        let ([all, zero], ns) = normals(&sphere);
+        assert_eq!(
+            (all, zero),
+            (1024, 64),
+            "only the pole triangles have zero area"
+        );
+        for (n, c) in &ns {
+            let out = (n[0] * c[0] + n[1] * c[1] + n[2] * c[2])
+                / (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+            assert!(
+                out > 0.9,
+                "sphere normal {n:?} at {c:?}: cos to the outward direction {out}"
+            );
+        }
+        let cube = MeshBuf::<24, 12>::cube().unwrap();
+        let ([all, zero], ns) = normals(&cube);
+        assert_eq!((all, zero), (12, 0));
+        for (n, c) in &ns {
+            let out = n[0] * c[0] + n[1] * c[1] + n[2] * c[2];
+            assert!(out > 0.5, "cube normal {n:?} at {c:?}");
+        }
+    }
+
+    #[test]
+    fn grid_normals_point_up() {
+        let grid =
+            MeshBuf::<81, 128>::grid(8, 8, [-20.0, -20.0], [20.0, 20.0], 0.0, [8.0; 2]).unwrap();
+        let ([all, zero], ns) = normals(&grid);
+        assert_eq!((all, zero), (128, 0));
+        for (n, _) in &ns {
+            assert!(n[1] > 0.999, "grid normal {n:?}");
+        }
+    }
+
+    #[test]
+    fn sphere_seam_and_poles_share_positions_bit_for_bit() {
+        let (su, sv) = (32usize, 16usize);
+        let sphere = MeshBuf::<561, 1024>::uv_sphere(su as u16, sv as u16).unwrap();
+        let mesh = sphere.mesh().unwrap();
+        let pos = |i: usize, j: usize| mesh.positions()[j * (su + 1) + i].map(f32::to_bits);
+        for j in 0..=sv {
+            assert_eq!(pos(0, j), pos(su, j), "seam at row {j}");
+        }
+        for i in 0..=su {
+            assert_eq!(pos(i, 0), [0.0f32, 1.0, 0.0].map(f32::to_bits));
+            assert_eq!(pos(i, sv), [0.0f32, -1.0, 0.0].map(f32::to_bits));
+        }
     }
 }

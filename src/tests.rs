@@ -669,3 +669,79 @@ fn binned_bands_equal_full_frame() {
     let mut s = vec![0u16; 4096];
     assert!(Bins::<2>::new(&mut s, &mesh, &mvp, &DrawOptions::default(), w, h, 4).is_err());
 }
+
+/// Texture coordinates as a colour (8 fractional bits of each), so a
+/// mirrored or misplaced texture shows as different pixels.
+struct UvProbe;
+impl Shader<2> for UvProbe {
+    type Color = Rgb888;
+    fn triangle(&self, c: &[Corner; 3]) -> [[i32; 2]; 3] {
+        c.map(|c| c.uv.map(|t| (t * 65536.0) as i32))
+    }
+    fn shade(&self, v: &[i32; 2]) -> Rgb888 {
+        Rgb888::new((v[0] >> 8) as u8, (v[1] >> 8) as u8, (v[0] >> 16) as u8)
+    }
+}
+
+/// The builders' closed meshes face outward: seen from outside, culling
+/// back faces changes no pixel of a depth-tested frame (with the faces
+/// wound inward it changes every one).
+#[test]
+fn culling_back_faces_of_closed_builder_meshes_changes_nothing() {
+    let (w, h) = (96usize, 72usize);
+    let sphere = MeshBuf::<561, 1024>::uv_sphere(32, 16).unwrap();
+    let cube = MeshBuf::<24, 12>::cube().unwrap();
+    let render = |mesh: &Mesh, mvp: &Mat4, cull: Cull| {
+        let mut px = vec![Rgb888::BLACK; w * h];
+        let mut depth = vec![0u16; w * h];
+        let mut fb = Framebuffer::new(&mut px, w, h, w)
+            .unwrap()
+            .with_depth(&mut depth)
+            .unwrap();
+        fb.clear(Rgb888::BLACK);
+        let opts = DrawOptions {
+            interp: Interp::Perspective,
+            cull,
+        };
+        let stats = draw(&mut fb, mesh, mvp, &UvProbe, &opts);
+        (px, depth, stats)
+    };
+    for (name, mesh) in [
+        ("sphere", sphere.mesh().unwrap()),
+        ("cube", cube.mesh().unwrap()),
+    ] {
+        for eye in [
+            [0.0, 0.0, 4.0],
+            [3.0, 2.0, 2.5],
+            [-2.0, -3.0, 1.0],
+            [0.1, 5.0, 0.2],
+            [0.0, 0.4, -2.2],
+        ] {
+            let mvp = camera(eye, [0.0; 3], 0.1, 20.0, w, h);
+            let (none, zn, _) = render(&mesh, &mvp, Cull::None);
+            let (back, zb, stats) = render(&mesh, &mvp, Cull::Back);
+            let covered = back.iter().filter(|p| **p != Rgb888::BLACK).count();
+            assert!(covered > 300, "{name} from {eye:?}: {covered} px");
+            assert!(stats.culled > 0, "{name} from {eye:?}: nothing culled");
+            // A pixel may differ only where a back face drawn earlier has the
+            // same u16 depth as the front face (a tie at a silhouette edge,
+            // which less-than gives to the first drawn): the depth is then
+            // equal in both frames. A back face drawn in front of the front
+            // faces (inward winding) shows as a smaller depth without culling.
+            let mut ties = 0;
+            for i in 0..w * h {
+                if none[i] != back[i] {
+                    assert_eq!(
+                        zn[i], zb[i],
+                        "{name} from {eye:?}: pixel {i} not a depth tie"
+                    );
+                    ties += 1;
+                }
+            }
+            assert!(
+                ties * 500 <= covered,
+                "{name} from {eye:?}: {ties} ties of {covered} pixels"
+            );
+        }
+    }
+}
