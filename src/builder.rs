@@ -274,11 +274,12 @@ mod tests {
         [0, 1, 2].map(|k| f64::from(a[k]) - f64::from(b[k]))
     }
 
+    /// Unit normal and centroid of a triangle.
+    type Facet = ([f64; 3], [f64; 3]);
+
     /// Normal `(p1 - p0) x (p2 - p0)` of every triangle with non-zero area,
-    /// with its centroid.
-    fn normals<const V: usize, const T: usize>(
-        m: &MeshBuf<V, T>,
-    ) -> ([usize; 2], Vec<([f64; 3], [f64; 3])>) {
+    /// with its centroid; and the counts of all and of zero-area triangles.
+    fn normals<const V: usize, const T: usize>(m: &MeshBuf<V, T>) -> ([usize; 2], Vec<Facet>) {
         let mesh = m.mesh().unwrap();
         let mut out = Vec::new();
         let mut zero = 0;

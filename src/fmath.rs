@@ -14,7 +14,8 @@ pub fn floor(x: f32) -> f32 {
     if t > x { t - 1.0 } else { t }
 }
 
-/// Square root, within 1 ulp: a bit-level first guess refined by three Newton steps.
+/// Square root, within 1 ulp for every positive `f32` (subnormals
+/// included): a bit-level first guess refined by three Newton steps.
 ///
 /// ```
 /// assert!((fixel::fmath::sqrt(2.0) - core::f32::consts::SQRT_2).abs() < 1e-6);
@@ -28,6 +29,11 @@ pub fn sqrt(x: f32) -> f32 {
             f32::NAN
         };
     }
+    // Subnormals: the bit-level guess needs a normal number; scale by 2^64
+    // (exact) and the root back by 2^-32 (exact).
+    if x < f32::MIN_POSITIVE {
+        return sqrt(x * 18_446_744_073_709_551_616.0) * (1.0 / 4_294_967_296.0);
+    }
     let mut y = f32::from_bits((x.to_bits() >> 1) + 0x1fbd_1df5);
     for _ in 0..3 {
         y = 0.5 * (y + x / y);
@@ -35,8 +41,10 @@ pub fn sqrt(x: f32) -> f32 {
     y
 }
 
-/// `(sin x, cos x)`, absolute error under 2e-7 for |x| < 2^12, reduced by
-/// multiples of pi/2 with a two-part constant.
+/// `(sin x, cos x)`, absolute error under 2.5e-7 for |x| < 2^12 (beyond, the
+/// error grows with |x|), reduced by multiples of pi/2 with a three-part
+/// constant whose first two parts have at most 12 significant bits, so
+/// their products with the multiple are exact.
 ///
 /// ```
 /// let (s, c) = fixel::fmath::sin_cos(1.0);
@@ -47,10 +55,13 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
         return (f32::NAN, f32::NAN);
     }
     const FRAC_2_PI: f32 = core::f32::consts::FRAC_2_PI;
-    const PIO2_HI: f32 = core::f32::consts::FRAC_PI_2; // f32 nearest pi/2
-    const PIO2_LO: f32 = -4.371_139e-8; // pi/2 - PIO2_HI
+    // pi/2 = P1 + P2 + P3: P1 = 201/128 and P2 (12 bits) multiply any
+    // k < 2^12 exactly, and x - k P1 - k P2 is then exact too.
+    const P1: f32 = 1.570_312_5;
+    const P2: f32 = f32::from_bits(0x39FD_A000); // 4.837513e-4
+    const P3: f32 = 7.549_79e-8;
     let k = floor(x * FRAC_2_PI + 0.5);
-    let r = (x - k * PIO2_HI) - k * PIO2_LO;
+    let r = ((x - k * P1) - k * P2) - k * P3;
     let r2 = r * r;
     // Taylor polynomials, |r| <= pi/4 (+ a little): error < 1e-8 before rounding.
     let s = r
@@ -108,5 +119,46 @@ pub fn floor_fixed(x: f32, frac: u32) -> i64 {
         -(whole + i64::from(!exact))
     } else {
         whole
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sin_cos_within_its_bound_over_the_stated_range() {
+        let mut worst = 0.0f64;
+        let mut x = -4096.0f32;
+        while x < 4096.0 {
+            for x in [x, x + 0.123_456, 4095.9, -4095.9, 1000.0] {
+                let (s, c) = sin_cos(x);
+                let xf = f64::from(x);
+                worst = worst
+                    .max((f64::from(s) - xf.sin()).abs())
+                    .max((f64::from(c) - xf.cos()).abs());
+            }
+            x += 0.377;
+        }
+        assert!(worst < 2.5e-7, "worst {worst:e}");
+    }
+
+    #[test]
+    fn sqrt_within_one_ulp_everywhere() {
+        // Every 97th bit pattern of the positive finite f32s, subnormals included.
+        let mut bits = 1u32;
+        while bits < 0x7F80_0000 {
+            let x = f32::from_bits(bits);
+            let y = sqrt(x);
+            let exact = f64::from(x).sqrt();
+            let ulp = f64::from(f32::from_bits(y.to_bits() + 1)) - f64::from(y);
+            assert!(
+                (f64::from(y) - exact).abs() <= ulp,
+                "sqrt({x:e}) = {y:e}, exact {exact:e}"
+            );
+            bits += 97;
+        }
+        let tiny = f32::from_bits(1); // 1.4e-45
+        assert!((f64::from(sqrt(tiny)) / f64::from(tiny).sqrt() - 1.0).abs() < 1e-7);
     }
 }

@@ -3,8 +3,9 @@
 //!
 //! | name | format | meaning |
 //! |---|---|---|
-//! | [`Subpixel`] | `i32`, 24.8 | a window coordinate snapped to 1/256 pixel |
-//! | [`Bary`] | `i64`, 1.30 | a barycentric weight, `1 << 30` is one |
+//! | [`Subpixel`] | `i32`, 24.8 | a window coordinate snapped to 1/256 pixel (coverage) |
+//! | [`AttrCoord`] | `i32`, 16.16 | an unsnapped window coordinate (attributes) |
+//! | [`Bary`] | `i64`, 2.30 | a screen-space barycentric weight, `1 << 30` is one |
 //! | [`DepthQ`] | `i32`, 16.8 | depth in units of the `u16` buffer, 8 fractional bits |
 //! | [`DepthFine`] | `u32`, 16.16 | a pixel's depth as the spans step it |
 //! | [`PerspWeight`] | `u32`, 0.24 | `1/h` of a corner over the largest `1/h` of its triangle |
@@ -18,7 +19,15 @@ pub const SUBPIXEL_BITS: u32 = 8;
 /// One pixel in [`Subpixel`] units.
 pub const SUBPIXEL_ONE: i32 = 1 << SUBPIXEL_BITS;
 
-/// A barycentric weight in 1.30: `1 << BARY_BITS` is one.
+/// An unsnapped window coordinate in 1/65536 pixel (16.16): attributes are
+/// interpolated over these, coverage over the snapped [`Subpixel`] ones.
+pub type AttrCoord = i32;
+/// Fractional bits of [`AttrCoord`].
+pub const ATTR_BITS: u32 = 16;
+/// One pixel in [`AttrCoord`] units.
+pub const ATTR_ONE: i32 = 1 << ATTR_BITS;
+
+/// A screen-space barycentric weight in 2.30: `1 << BARY_BITS` is one.
 pub type Bary = i64;
 /// Fractional bits of [`Bary`].
 pub const BARY_BITS: u32 = 30;
@@ -38,6 +47,22 @@ pub const DEPTH_FINE_BITS: u32 = 16;
 pub type PerspWeight = u32;
 /// Fractional bits of [`PerspWeight`].
 pub const PERSP_BITS: u32 = 24;
+
+/// A per-pixel step of a varying in 32.32 fixed point (whole units in the
+/// high word, a fraction in the low word), added pixel to pixel so linear
+/// interpolation stays within half a unit over any number of pixels.
+pub type Step = i64;
+
+/// The [`Step`] of `v` units per pixel given with `bits` fractional bits
+/// (`bits <= 32`), its whole part saturated to the `i32` range.
+///
+/// ```
+/// assert_eq!(fixel::formats::step_from_fixed(3 << 15, 16), 3 << 31);
+/// ```
+pub fn step_from_fixed(v: i64, bits: u32) -> Step {
+    let whole = (v >> bits).clamp(i64::from(i32::MIN), i64::from(i32::MAX));
+    (whole << 32) | ((v << (32 - bits)) & 0xFFFF_FFFF)
+}
 
 /// First guesses of `2^31 / (1 + (i + 0.5) / 128)` for the 128 intervals of [1, 2).
 const RECIP_SEED: [u32; 128] = {

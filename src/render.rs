@@ -2,9 +2,7 @@
 //! the stages in order — vertex, clip, set-up, span, shade, target.
 
 use crate::clip::{ClipVertex, Clipped, clip_coded};
-use crate::setup::{
-    Cull, PlaneValues, Skip, Triangle, Viewport, WinVertex, bounds, setup, to_window,
-};
+use crate::setup::{Bary2, Cull, Skip, Triangle, Viewport, WinVertex, bounds, setup, to_window};
 use crate::span::{Interp, draw_row, rows};
 use crate::vertex::VertexStage;
 use crate::{Framebuffer, Mat4, Mesh, Shader};
@@ -146,6 +144,8 @@ fn draw_mesh<S: Shader<N>, const N: usize, const DEPTH: bool>(
             let with = |v: WinVertex<0>, var: [i32; N]| WinVertex {
                 x: v.x,
                 y: v.y,
+                fx: v.fx,
+                fy: v.fy,
                 z: v.z,
                 inv_h: v.inv_h,
                 var,
@@ -218,15 +218,20 @@ pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool>(
     let y0 = fb.y0() as i32;
     let y1 = y0 + fb.rows() as i32 - 1;
     let mut written = 0;
-    // Plane values at the first pixel of the previous row drawn.
-    let mut at: Option<(i32, i32, PlaneValues<N>)> = None;
+    // Barycentric numerators at the first pixel of the previous row drawn.
+    let mut at: Option<(i32, i32, Bary2)> = None;
     for (py, xl, xr) in rows(tri, y0, y1) {
         let start = match at {
-            Some((px0, py0, mut p)) => {
-                tri.advance(&mut p, i64::from(xl - px0), i64::from(py - py0));
-                p
+            // `py - py0` rows down and `xl - px0` pixels across: exact steps.
+            Some((px0, py0, p)) => {
+                let (dx, dy) = (i64::from(xl - px0), i64::from(py - py0));
+                let mv = |v: i64, f: &crate::setup::BaryFn| {
+                    v.wrapping_add(f.a.wrapping_mul(dx))
+                        .wrapping_add(f.b.wrapping_mul(dy))
+                };
+                [mv(p[0], &tri.bary[0]), mv(p[1], &tri.bary[1])]
             }
-            None => tri.planes_at(xl, py),
+            None => tri.bary_at(xl, py),
         };
         at = Some((xl, py, start));
         let Some((row, depth)) = fb.row_mut((py - y0) as usize) else {

@@ -17,8 +17,8 @@
 use crate::clip::ClipVertex;
 use crate::fmath;
 use crate::formats::{
-    DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, DepthQ, PERSP_BITS, Recip, SUBPIXEL_ONE, Subpixel,
-    recip_norm,
+    ATTR_BITS, ATTR_ONE, AttrCoord, BARY_BITS, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, DepthQ,
+    PERSP_BITS, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, Subpixel, recip_norm,
 };
 
 /// Largest window coordinate (in [`Subpixel`] units) the set-up accepts.
@@ -56,13 +56,19 @@ impl Viewport {
     }
 }
 
-/// A vertex after the divide: snapped window position, depth, `1/h` and varyings.
+/// A vertex after the divide: snapped window position (for coverage), the
+/// unsnapped one (for attributes), depth, `1/h` and varyings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WinVertex<const N: usize> {
-    /// Window x, 24.8.
+    /// Window x, 24.8, snapped: coverage is decided on these.
     pub x: Subpixel,
-    /// Window y (down), 24.8.
+    /// Window y (down), 24.8, snapped.
     pub y: Subpixel,
+    /// Window x, 16.16, as computed (f32 converted exactly to 2^-16 px):
+    /// attributes are interpolated over these.
+    pub fx: AttrCoord,
+    /// Window y (down), 16.16, unsnapped.
+    pub fy: AttrCoord,
     /// Depth in `u16` units, 16.8, in `0 ..= 65535 << 8`.
     pub z: DepthQ,
     /// `1/h`.
@@ -86,9 +92,14 @@ pub fn to_window<const N: usize>(v: &ClipVertex<N>, vp: &Viewport) -> Option<Win
     }
     let zmax = (65535 << DEPTH_FRAC_BITS) as f32;
     let zq = fmath::floor(zw * zmax + 0.5).clamp(0.0, zmax);
+    // |xw| < 2^15 px here, so xw 2^16 < 2^31; scaling by a power of two is
+    // exact, and f32 values past 2^23 are already whole.
+    let fine = ATTR_ONE as f32;
     Some(WinVertex {
         x: sx as i32,
         y: sy as i32,
+        fx: fmath::floor(xw * fine + 0.5) as i32,
+        fy: fmath::floor(yw * fine + 0.5) as i32,
         z: zq as i32,
         inv_h,
         var: v.var,
@@ -140,122 +151,6 @@ pub enum Skip {
     Culled,
     /// No pixel centre of the screen in its bounding box.
     Offscreen,
-}
-
-/// Fractional scale of the `q` plane: `1 << Q_BITS` is `q = 1` (the nearest corner).
-const Q_BITS: u32 = 62;
-/// Fractional bits of an `m` plane below one LSB of its varying.
-const M_BITS: u32 = 30;
-/// Fractional bits of the depth plane below one LSB of [`DepthQ`].
-const Z_BITS: u32 = 24;
-
-/// An attribute plane `v(px, py) = v0 + gx * ox + gy * oy` over subpixel
-/// offsets `(ox, oy)` of the pixel centre from corner 0, in wrapping `i64`
-/// arithmetic (exact modulo 2^64, so the in-range result is exact).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct Plane {
-    v0: i64,
-    gx: i64,
-    gy: i64,
-}
-
-impl Plane {
-    /// Value at subpixel offset `(ox, oy)` from corner 0.
-    #[inline(always)]
-    pub fn at(&self, ox: i64, oy: i64) -> i64 {
-        self.v0
-            .wrapping_add(self.gx.wrapping_mul(ox))
-            .wrapping_add(self.gy.wrapping_mul(oy))
-    }
-
-    /// Change per pixel to the right.
-    #[inline(always)]
-    pub fn step_x(&self) -> i64 {
-        self.gx.wrapping_mul(i64::from(SUBPIXEL_ONE))
-    }
-}
-
-/// `x / 2A` for `i128` numerators, by a normalised reciprocal (no divide).
-struct AreaRecip(Recip);
-
-impl AreaRecip {
-    fn div(&self, n: i128) -> i64 {
-        if let Ok(n64) = i64::try_from(n) {
-            return self.div64(n64);
-        }
-        let mag = n.unsigned_abs();
-        // Keep the top 64 bits of |n| so the product fits 128 bits.
-        let bits = 128 - mag.leading_zeros();
-        let drop = bits.saturating_sub(64);
-        let m = (mag >> drop) as u64;
-        let p = u128::from(m) * u128::from(self.0.mant);
-        let shift = self.0.shift;
-        let q = if shift >= drop {
-            p >> (shift - drop).min(127)
-        } else {
-            p << (drop - shift).min(127)
-        };
-        let q = q.min(i64::MAX as u128) as i64;
-        if n < 0 { -q } else { q }
-    }
-}
-
-impl AreaRecip {
-    /// `(d0 e0 + d1 e1) 2^extra / 2A`.
-    #[inline]
-    fn gradient(&self, d: [i64; 2], e: [i64; 2], extra: u32) -> i64 {
-        let sum = d[0]
-            .checked_mul(e[0])
-            .and_then(|a| d[1].checked_mul(e[1]).and_then(|b| a.checked_add(b)));
-        match sum {
-            Some(n) => self.div64_scaled(n, extra),
-            None => {
-                let n = i128::from(d[0]) * i128::from(e[0]) + i128::from(d[1]) * i128::from(e[1]);
-                self.div(n << extra)
-            }
-        }
-    }
-
-    /// `n / 2A` for an `i64` numerator.
-    #[inline]
-    fn div64(&self, n: i64) -> i64 {
-        self.div64_scaled(n, 0)
-    }
-
-    /// `n 2^extra / 2A`, without forming `n 2^extra`: a 64 x 32 bit product
-    /// in two 32 x 32 multiplies, shifted; saturating.
-    #[inline]
-    fn div64_scaled(&self, n: i64, extra: u32) -> i64 {
-        let q = mul_shr(
-            n.unsigned_abs(),
-            u64::from(self.0.mant),
-            self.0.shift as i32 - extra as i32,
-        );
-        let q = q.min(i64::MAX as u64) as i64;
-        if n < 0 { -q } else { q }
-    }
-}
-
-/// `(a m) >> s` for `m < 2^32`, saturating at `u64::MAX`.
-#[inline]
-fn mul_shr(a: u64, m: u64, s: i32) -> u64 {
-    let lo = (a & 0xFFFF_FFFF) * m;
-    let hi = (a >> 32) * m; // a m = hi 2^32 + lo, < 2^96
-    if s >= 32 {
-        let top = hi + (lo >> 32); // (a m) >> 32
-        let s = (s - 32) as u32;
-        if s >= 64 { 0 } else { top >> s }
-    } else if s >= 0 {
-        let s = s as u32;
-        if hi >> (32 + s) != 0 {
-            return u64::MAX;
-        }
-        (hi << (32 - s)).saturating_add(lo >> s)
-    } else if a == 0 {
-        0
-    } else {
-        u64::MAX
-    }
 }
 
 /// What the set-up knows from a triangle's three window positions alone.
@@ -316,7 +211,46 @@ pub fn bounds(
     })
 }
 
+/// A barycentric numerator `B(px, py) = a px + b py + c` over pixel
+/// indices: exact integer cross products of the pixel centre with the
+/// attribute triangle's edges, in (2^-16 px)^2. Stepping it is exact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct BaryFn {
+    /// Change per pixel to the right.
+    pub a: i64,
+    /// Change per row down.
+    pub b: i64,
+    /// Value at pixel (0, 0).
+    pub c: i64,
+}
+
+impl BaryFn {
+    /// The value at the centre of pixel `(px, py)` (wrapping: exact whenever
+    /// the result is in range, as it is near the triangle).
+    #[inline(always)]
+    pub fn at(&self, px: i32, py: i32) -> i64 {
+        self.a
+            .wrapping_mul(i64::from(px))
+            .wrapping_add(self.b.wrapping_mul(i64::from(py)))
+            .wrapping_add(self.c)
+    }
+}
+
+/// The barycentric numerators of corners 1 and 2 at one pixel.
+pub type Bary2 = [i64; 2];
+
 /// A triangle ready for the span stage.
+///
+/// Coverage comes from the snapped corners ([`Edge`]); attributes from the
+/// unsnapped ones, as barycentric weights: at a pixel, `B_1` and `B_2` (exact
+/// integers, [`BaryFn`]) over the doubled area `D` give the screen-space
+/// weights `b_1, b_2` of corners 1 and 2, and `b_0 = 1 - b_1 - b_2`. Depth is
+/// screen-linear, `z = z_0 + b_1 (z_1 - z_0) + b_2 (z_2 - z_0)`; a varying is
+/// the notes' perspective-correct mean (11.4)
+/// `a = sum_k b_k w_k a_k / sum_k b_k w_k` with `w_k = 1/h_k`. A pixel the
+/// snap adds just outside the unsnapped edges gets the same formula's
+/// extension, clamped to the corners' range: no varying leaves its
+/// triangle's range, thin triangles included.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Triangle<const N: usize> {
     /// Edge functions; edge `k` is opposite corner `k`.
@@ -325,43 +259,28 @@ pub struct Triangle<const N: usize> {
     pub rows: (i32, i32),
     /// First and last pixel column of the bounding box, inside the screen.
     pub cols: (i32, i32),
-    /// Corner 0 in subpixels, the origin of the planes.
-    origin: (i64, i64),
-    /// `q = w` in `2^-62` (perspective) or `q = 1` (affine).
-    q: Plane,
-    /// `m_k = w (a_k - a_k0)` in `2^-30` LSB of varying `k`.
-    m: [Plane; N],
-    /// Depth in 16.8 with 24 more fractional bits, rounding offset included.
-    z: Plane,
-    /// Varyings at corner 0.
+    /// `B_1`, `B_2`.
+    pub bary: [BaryFn; 2],
+    /// Right shift bringing `B_k` and `D` under 2^30.
+    norm: u32,
+    /// `2^30 / (D >> norm)` as a normalised reciprocal.
+    inv_area: Recip,
+    /// `1/h` of each corner over the largest, 0.24 (all one when affine).
+    w: [u32; 3],
+    /// Depth at corner 0 (16.16, half a `u16` unit added for rounding) and
+    /// the differences of corners 1, 2 from it (16.8).
+    z0: i64,
+    dz: [i64; 2],
+    /// Varyings at corner 0 and the differences of corners 1, 2 from it.
     var0: [i32; N],
-    /// Per varying, extra bits kept in the perspective divide: the largest
-    /// corner difference `D` leaves `32 - log2 D` bits of headroom.
-    headroom: [u32; N],
-    /// Screen-space change per pixel to the right of the varyings (exact
-    /// for affine interpolation) and of the depth (always affine).
-    pub linear: Linear<N>,
-}
-
-/// Per-pixel steps along a row of a screen-linear interpolation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Linear<const N: usize> {
-    /// Varyings' change per pixel (valid when the triangle was set up affine).
-    pub dv: [Step; N],
-    /// Depth's change per pixel, in [`DepthFine`] units.
-    pub dz: i32,
-}
-
-/// A per-pixel step of a varying in 32.32 fixed point (whole units in the
-/// high word, a fraction in the low word), added pixel to pixel so linear
-/// interpolation stays within half a unit over any number of pixels.
-pub type Step = i64;
-
-/// The [`Step`] of `v` units per pixel given with `bits` fractional bits
-/// (`bits <= 32`), its whole part saturated to the `i32` range.
-pub fn step_from_fixed(v: i64, bits: u32) -> Step {
-    let whole = (v >> bits).clamp(i64::from(i32::MIN), i64::from(i32::MAX));
-    (whole << 32) | ((v << (32 - bits)) & 0xFFFF_FFFF)
+    dvar: [[i64; N]; 2],
+    /// Per varying, the bit length of the largest corner difference.
+    bits: [u32; N],
+    /// Per varying, the corners' range.
+    lo: [i32; N],
+    hi: [i32; N],
+    /// Depth's change per pixel to the right, in [`DepthFine`] units.
+    pub dz_dx: i32,
 }
 
 /// Values at one pixel: varyings and depth (rounding offset included).
@@ -373,12 +292,23 @@ pub struct Sample<const N: usize> {
     pub z: DepthFine,
 }
 
-/// The planes of a triangle evaluated at one pixel, ready to step right.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct PlaneValues<const N: usize> {
-    q: i64,
-    m: [i64; N],
-    z: i64,
+/// The barycentric numerator of corner 1 of the triangle `p` (2^-16 px), as
+/// a function of the pixel: `(P - P0) x (P2 - P0)`.
+fn bary_fn(p0: (i64, i64), p2: (i64, i64)) -> BaryFn {
+    let (ex, ey) = (p2.0 - p0.0, p2.1 - p0.1);
+    let half = i64::from(ATTR_ONE / 2);
+    // B = (P.x - x0) ey - (P.y - y0) ex at the centre P = (px + 1/2, py + 1/2).
+    BaryFn {
+        a: ey << ATTR_BITS,
+        b: -(ex << ATTR_BITS),
+        c: (half - p0.0) * ey - (half - p0.1) * ex,
+    }
+}
+
+/// `(v f) >> 30` in `i128`: per-triangle steps of weights, which may be
+/// large on slivers.
+fn mul_bary(v: i64, f: i128) -> i128 {
+    (i128::from(v) * f) >> BARY_BITS
 }
 
 /// Sets up one triangle. `v` in the order the mesh gives it; `perspective`
@@ -405,158 +335,146 @@ pub fn setup<const N: usize>(
     if swap {
         core::mem::swap(&mut v1, &mut v2);
     }
-    let one = SUBPIXEL_ONE;
     let edges = [
         Edge::new(v1.x, v1.y, v2.x, v2.y),
         Edge::new(v2.x, v2.y, v0.x, v0.y),
         Edge::new(v0.x, v0.y, v1.x, v1.y),
     ];
-    let inv = AreaRecip(Recip::new(area2 as u64));
-    // Edge k's change per subpixel: -dy_k in x, dx_k in y. Corner k's
-    // barycentric is E_k / 2A, so a plane through values v_k has gradient
-    // sum_k v_k (-dy_k, dx_k) / 2A; with v relative to v_0 only k = 1, 2 count.
-    // Each plane value is `d_k * scale_k * 2^extra` with the `2^extra` applied
-    // after the sum, so the sum nearly always fits `i64` (an `i128` fallback
-    // keeps the rare large case exact).
-    let e = |e: &Edge| [e.a / i64::from(one), e.b / i64::from(one)];
-    let (g1, g2) = (e(&edges[1]), e(&edges[2]));
-    let plane = |v0: i64, d: [i64; 2], extra: u32| Plane {
-        v0,
-        gx: inv.gradient([d[0], d[1]], [g1[0], g2[0]], extra),
-        gy: inv.gradient([d[0], d[1]], [g1[1], g2[1]], extra),
+    // The attribute triangle: the unsnapped corners, unless snapping changed
+    // the triangle so much (a sliver far under a pixel) that they no longer
+    // describe it: then the snapped ones, in the same units.
+    let fine = |c: &WinVertex<N>| (i64::from(c.fx), i64::from(c.fy));
+    let snapped = |c: &WinVertex<N>| {
+        let k = ATTR_BITS - SUBPIXEL_BITS;
+        (i64::from(c.x) << k, i64::from(c.y) << k)
     };
+    let cross = |p: [(i64, i64); 3]| {
+        (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[2].0 - p[0].0) * (p[1].1 - p[0].1)
+    };
+    let mut p = [fine(v0), fine(v1), fine(v2)];
+    let mut d = cross(p);
+    let snapped_area = area2 << (2 * (ATTR_BITS - SUBPIXEL_BITS));
+    if d.saturating_mul(2) < snapped_area {
+        p = [snapped(v0), snapped(v1), snapped(v2)];
+        d = snapped_area;
+    }
+    // B_1 = (P - P0) x (P2 - P0), B_2 = (P1 - P0) x (P - P0).
+    let b1 = bary_fn(p[0], p[2]);
+    let b2 = {
+        let f = bary_fn(p[0], p[1]);
+        BaryFn {
+            a: -f.a,
+            b: -f.b,
+            c: -f.c,
+        }
+    };
+    let bits = 64 - d.leading_zeros();
+    let norm = bits.saturating_sub(BARY_BITS);
+    let inv_area = Recip::new((d >> norm) as u64);
     // Perspective weights 1/h relative to the largest (the nearest corner).
     let full = (1u32 << PERSP_BITS) as f32;
-    let w: [i64; 3] = if perspective {
+    let w: [u32; 3] = if perspective {
         let m = v0.inv_h.max(v1.inv_h).max(v2.inv_h);
-        [v0, v1, v2].map(|c| ((c.inv_h / m) * full + 0.5).clamp(1.0, full) as i64)
+        [v0, v1, v2].map(|c| ((c.inv_h / m) * full + 0.5).clamp(1.0, full) as u32)
     } else {
         [1 << PERSP_BITS; 3]
     };
-    let qs = Q_BITS - PERSP_BITS;
-    let q = plane(w[0] << qs, [w[1] - w[0], w[2] - w[0]], qs);
-    let mut m = [Plane::default(); N];
-    let mut headroom = [0u32; N];
-    // m at corner j is w_j (a_j - a_0) in 2^-30 LSB: W_j (2^24 scale) * d * 2^6.
-    let mshift = M_BITS - PERSP_BITS;
-    // Gradients of m: sum_k d_k (W_k e_k) 2^6 / 2A, with W_k e_k < 2^48.
-    let (wg1, wg2) = ([w[1] * g1[0], w[1] * g1[1]], [w[2] * g2[0], w[2] * g2[1]]);
+    let mut dvar = [[0i64; N]; 2];
+    let mut vbits = [0u32; N];
+    let (mut lo, mut hi) = (v0.var, v0.var);
     for k in 0..N {
         let d1 = i64::from(v1.var[k]) - i64::from(v0.var[k]);
         let d2 = i64::from(v2.var[k]) - i64::from(v0.var[k]);
-        let bits = 64 - (d1.unsigned_abs() | d2.unsigned_abs() | 1).leading_zeros();
-        headroom[k] = 32u32.saturating_sub(bits).min(30);
-        m[k] = Plane {
-            v0: 0,
-            gx: inv.gradient([d1, d2], [wg1[0], wg2[0]], mshift),
-            gy: inv.gradient([d1, d2], [wg1[1], wg2[1]], mshift),
-        };
+        dvar[0][k] = d1;
+        dvar[1][k] = d2;
+        vbits[k] = 64 - (d1.unsigned_abs() | d2.unsigned_abs()).leading_zeros();
+        lo[k] = v0.var[k].min(v1.var[k]).min(v2.var[k]);
+        hi[k] = v0.var[k].max(v1.var[k]).max(v2.var[k]);
     }
-    let zr = (1i64 << (DEPTH_FRAC_BITS - 1)) << Z_BITS;
-    let z = plane(
-        (i64::from(v0.z) << Z_BITS) + zr,
-        [i64::from(v1.z - v0.z), i64::from(v2.z - v0.z)],
-        Z_BITS,
-    );
-    // Affine steps: with q = 1 (2^62), a - a_0 = m >> 30.
-    let fine = Z_BITS + DEPTH_FRAC_BITS - DEPTH_FINE_BITS;
-    let round = |v: i64, bits: u32| {
-        (v.wrapping_add(1 << (bits - 1)) >> bits).clamp(i64::from(i32::MIN), i64::from(i32::MAX))
-            as i32
-    };
-    let linear = Linear {
-        dv: m.map(|p| step_from_fixed(p.step_x(), M_BITS)),
-        dz: round(z.step_x(), fine),
-    };
+    let half_unit = 1i64 << (DEPTH_FINE_BITS - 1);
+    let zk = DEPTH_FINE_BITS - DEPTH_FRAC_BITS;
+    let dz = [i64::from(v1.z - v0.z), i64::from(v2.z - v0.z)];
+    // Depth's step per pixel: sum_k dz_k a_k / D, with a_k the weights'
+    // change per pixel (exact products; large only on slivers, saturated).
+    // a_k / D in 2^-30 through the reciprocal of D >> norm (no division).
+    let rs = inv_area.shift + norm - BARY_BITS;
+    let step = |f: &BaryFn| (i128::from(f.a) * i128::from(inv_area.mant)) >> rs;
+    let (s1, s2) = (step(&b1), step(&b2));
+    let dz_dx = ((mul_bary(dz[0], s1) + mul_bary(dz[1], s2)) << zk)
+        .clamp(i128::from(i32::MIN), i128::from(i32::MAX)) as i32;
     Ok(Triangle {
         edges,
         rows,
         cols,
-        origin: (i64::from(v0.x), i64::from(v0.y)),
-        q,
-        m,
-        z,
+        bary: [b1, b2],
+        norm,
+        inv_area,
+        w,
+        z0: (i64::from(v0.z) << zk) + half_unit,
+        dz,
         var0: v0.var,
-        headroom,
-        linear,
+        dvar,
+        bits: vbits,
+        lo,
+        hi,
+        dz_dx,
     })
 }
 
 impl<const N: usize> Triangle<N> {
-    /// The planes at the centre of pixel `(px, py)`.
+    /// `B_1`, `B_2` at the centre of pixel `(px, py)`.
     #[inline(always)]
-    pub fn planes_at(&self, px: i32, py: i32) -> PlaneValues<N> {
-        // Pixel centres and corner 0 are within 2^23 subpixels: offsets fit i32.
-        let ox =
-            i64::from((px * SUBPIXEL_ONE + SUBPIXEL_ONE / 2).wrapping_sub(self.origin.0 as i32));
-        let oy =
-            i64::from((py * SUBPIXEL_ONE + SUBPIXEL_ONE / 2).wrapping_sub(self.origin.1 as i32));
-        let mut m = [0i64; N];
-        for k in 0..N {
-            m[k] = self.m[k].at(ox, oy);
-        }
-        PlaneValues {
-            q: self.q.at(ox, oy),
-            m,
-            z: self.z.at(ox, oy),
-        }
+    pub fn bary_at(&self, px: i32, py: i32) -> Bary2 {
+        [self.bary[0].at(px, py), self.bary[1].at(px, py)]
     }
 
-    /// Moves plane values `p` by `dx` pixels right and `dy` rows down
-    /// (exact: the same bits as evaluating at the new pixel).
+    /// The change of `B_1`, `B_2` over `n` pixels to the right.
     #[inline(always)]
-    pub fn advance(&self, p: &mut PlaneValues<N>, dx: i64, dy: i64) {
-        let one = i64::from(SUBPIXEL_ONE);
-        let mv = |v: i64, pl: &Plane| {
-            v.wrapping_add(pl.gx.wrapping_mul(dx * one))
-                .wrapping_add(pl.gy.wrapping_mul(dy * one))
+    pub fn bary_step(&self, n: i64) -> Bary2 {
+        [
+            self.bary[0].a.wrapping_mul(n),
+            self.bary[1].a.wrapping_mul(n),
+        ]
+    }
+
+    /// Varyings and depth from the barycentric numerators at a pixel.
+    #[inline(always)]
+    pub fn resolve(&self, bary: &Bary2) -> Sample<N> {
+        let one = 1i64 << BARY_BITS;
+        // b_k = B_k / D in 2^-30, from 32-bit operands: |B_k >> norm| <= 2^30
+        // near the triangle (clamped beyond, where no pixel is drawn).
+        let weight = |b: i64| {
+            let b = (b >> self.norm).clamp(-one, 2 * one);
+            (b * i64::from(self.inv_area.mant)) >> (self.inv_area.shift - BARY_BITS)
         };
-        p.q = mv(p.q, &self.q);
-        for k in 0..N {
-            p.m[k] = mv(p.m[k], &self.m[k]);
-        }
-        p.z = mv(p.z, &self.z);
-    }
-
-    /// The planes' change over `n` pixels to the right.
-    #[inline(always)]
-    pub fn steps(&self, n: i64) -> PlaneValues<N> {
-        let mut m = [0i64; N];
-        for k in 0..N {
-            m[k] = self.m[k].step_x().wrapping_mul(n);
-        }
-        PlaneValues {
-            q: self.q.step_x().wrapping_mul(n),
-            m,
-            z: self.z.step_x().wrapping_mul(n),
-        }
-    }
-
-    /// Varyings and depth from plane values: the perspective division
-    /// `a = a_0 + m / q`, by a normalised reciprocal (no divide instruction).
-    #[inline(always)]
-    pub fn resolve(&self, p: &PlaneValues<N>) -> Sample<N> {
-        let fine = Z_BITS + DEPTH_FRAC_BITS - DEPTH_FINE_BITS;
-        let z = (p.z >> fine).clamp(0, i64::from(u32::MAX)) as u32;
+        let (b1, b2) = (weight(bary[0]), weight(bary[1]));
+        let zk = DEPTH_FINE_BITS - DEPTH_FRAC_BITS;
+        let z = self.z0 + ((self.dz[0] * b1 + self.dz[1] * b2) >> (BARY_BITS - zk));
+        let z = z.clamp(0, i64::from(u32::MAX)) as u32;
         let mut var = self.var0;
         if N > 0 {
-            // q >= 2^38 inside the triangle (every weight is >= 1 in 0.24);
-            // the floor keeps its high word non-zero whatever the rounding.
-            let q = p.q.max(1 << 32);
-            let (qh, ql) = ((q >> 32) as u32, q as u32);
-            // Normalise with 32-bit shifts: q << l has its top bit at 62.
-            let l = qh.leading_zeros() - 1; // 0 ..= 30
-            let hi = (qh << l) | ((ql >> 1) >> (31 - l));
-            let qs = (hi << 1) | ((ql << l) >> 31); // bits 62..31 of q << l, in [2^31, 2^32)
-            let r = i64::from(recip_norm(qs)); // ~ 2^63 / qs
+            // Weights times 1/h, normalised so the largest is under 2^30.
+            let lam = [one - b1 - b2, b1, b2];
+            let pw = [0, 1, 2].map(|k| lam[k] * i64::from(self.w[k])); // |pw| < 2^56
+            let top = pw[0].unsigned_abs() | pw[1].unsigned_abs() | pw[2].unsigned_abs();
+            let sh = (64 - top.leading_zeros()).saturating_sub(BARY_BITS);
+            let pw = pw.map(|x| x >> sh);
+            // Positive on the triangle and near it (where pixels are drawn).
+            let den = (pw[0] + pw[1] + pw[2]).clamp(1, u32::MAX.into()) as u32;
+            let l = den.leading_zeros();
+            let r = i64::from(recip_norm(den << l)); // 2^63 / (den 2^l)
             for k in 0..N {
-                // |m << l| <= D 2^30 for corner differences up to D, so keeping
-                // `headroom` more bits than the high word still fits an i32.
-                let h = self.headroom[k];
-                let ms = (p.m[k].wrapping_shl(l) >> (32 - h)) as i32;
-                let da = (i64::from(ms) * r) >> (30 + h);
-                // |a - a_0| is bounded by the corners' differences: no clamp needed.
-                var[k] = self.var0[k].wrapping_add(da as i32);
+                // |num| < den 2^bits on the triangle; keep 31 bits of it for
+                // the 32 x 32 product.
+                let num = pw[1] * self.dvar[0][k] + pw[2] * self.dvar[1][k];
+                let t = (self.bits[k] + 2).saturating_sub(l);
+                let lim = 1i64 << 31;
+                let q = (((num >> t).clamp(-lim, lim) * r) >> (63 - t - l)).clamp(-lim, lim);
+                // The clamp to the corners' range only acts beyond the
+                // triangle's unsnapped edges (pixels the snap adds).
+                var[k] = (i64::from(self.var0[k]) + q)
+                    .clamp(i64::from(self.lo[k]), i64::from(self.hi[k]))
+                    as i32;
             }
         }
         Sample { var, z }
@@ -565,18 +483,6 @@ impl<const N: usize> Triangle<N> {
     /// Varyings and depth at the centre of pixel `(px, py)`.
     #[inline]
     pub fn sample(&self, px: i32, py: i32) -> Sample<N> {
-        self.resolve(&self.planes_at(px, py))
-    }
-}
-
-impl<const N: usize> PlaneValues<N> {
-    /// Adds `d` (from [`Triangle::steps`]).
-    #[inline(always)]
-    pub fn add(&mut self, d: &PlaneValues<N>) {
-        self.q = self.q.wrapping_add(d.q);
-        for k in 0..N {
-            self.m[k] = self.m[k].wrapping_add(d.m[k]);
-        }
-        self.z = self.z.wrapping_add(d.z);
+        self.resolve(&self.bary_at(px, py))
     }
 }

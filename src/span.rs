@@ -10,8 +10,8 @@
 //! put together equal the full frame bit for bit.
 
 use crate::Shader;
-use crate::formats::DEPTH_FINE_BITS;
-use crate::setup::{Edge, PlaneValues, Sample, Step, Triangle, step_from_fixed};
+use crate::formats::{DEPTH_FINE_BITS, Step, step_from_fixed};
+use crate::setup::{Bary2, Edge, Sample, Triangle};
 
 /// How attributes are interpolated along a row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -183,14 +183,14 @@ fn step(a: i32, b: i32, shift: u32, n: usize) -> Step {
 }
 
 /// Draws the span of `pixels` / `depth` (slices of exactly that span), whose
-/// first pixel has plane values `start`. Returns the number of pixels
-/// rasterized (before the depth test): the span's length.
+/// first pixel has barycentric numerators `start`. Returns the number of
+/// pixels rasterized (before the depth test): the span's length.
 #[inline]
 pub fn draw_row<S, const N: usize, const DEPTH: bool>(
     tri: &Triangle<N>,
     shader: &S,
     interp: Interp,
-    start: &PlaneValues<N>,
+    start: &Bary2,
     pixels: &mut [S::Color],
     depth: &mut [u16],
 ) -> u32
@@ -203,31 +203,32 @@ where
             per_pixel::<S, N, DEPTH>(tri, shader, start, pixels, depth);
             return n;
         }
-        Interp::Affine => {
-            let a = tri.resolve(start);
-            fill::<S, N, DEPTH>(shader, pixels, depth, a, tri.linear.dv, tri.linear.dz);
-            return n;
-        }
+        // Screen-linear values are exact at every 32nd pixel and linear
+        // between: the affine interpolation itself (set up with equal 1/h).
+        Interp::Affine | Interp::Span32 => 5,
         Interp::Span8 => 3,
         Interp::Span16 => 4,
-        Interp::Span32 => 5,
     };
     segments::<S, N, DEPTH>(tri, shader, log2, start, pixels, depth);
     n
 }
 
-/// Exact perspective at every pixel: the planes step right by exact
-/// integer increments and are divided at each pixel.
+/// Exact perspective at every pixel: the barycentric numerators step right
+/// by exact integer increments and the mean is taken at each pixel.
 #[inline]
 fn per_pixel<S: Shader<N>, const N: usize, const DEPTH: bool>(
     tri: &Triangle<N>,
     shader: &S,
-    start: &PlaneValues<N>,
+    start: &Bary2,
     pixels: &mut [S::Color],
     depth: &mut [u16],
 ) {
     let mut p = *start;
-    let d = tri.steps(1);
+    let d = tri.bary_step(1);
+    let add = |p: &mut Bary2| {
+        p[0] = p[0].wrapping_add(d[0]);
+        p[1] = p[1].wrapping_add(d[1]);
+    };
     if DEPTH {
         for (px, z) in pixels.iter_mut().zip(depth.iter_mut()) {
             let s = tri.resolve(&p);
@@ -236,12 +237,12 @@ fn per_pixel<S: Shader<N>, const N: usize, const DEPTH: bool>(
                 *z = sz;
                 *px = shader.shade(&s.var);
             }
-            p.add(&d);
+            add(&mut p);
         }
     } else {
         for px in pixels.iter_mut() {
             *px = shader.shade(&tri.resolve(&p).var);
-            p.add(&d);
+            add(&mut p);
         }
     }
 }
@@ -253,14 +254,14 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
     tri: &Triangle<N>,
     shader: &S,
     log2: u32,
-    start: &PlaneValues<N>,
+    start: &Bary2,
     pixels: &mut [S::Color],
     depth: &mut [u16],
 ) {
     let len_all = pixels.len();
     let seg = 1usize << log2;
     let mut p = *start;
-    let d = tri.steps(seg as i64);
+    let d = tri.bary_step(seg as i64);
     let mut a: Sample<N> = tri.resolve(&p);
     let mut start = 0usize;
     while start < len_all {
@@ -268,10 +269,11 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
         // A whole segment ends at the next one's first pixel; the last
         // (partial) one at the row's last pixel, `len - 1` steps away.
         let (b, n) = if start + seg < len_all {
-            p.add(&d);
+            p = [p[0].wrapping_add(d[0]), p[1].wrapping_add(d[1])];
             (tri.resolve(&p), 0)
         } else if len > 1 {
-            tri.advance(&mut p, len as i64 - 1, 0);
+            let e = tri.bary_step(len as i64 - 1);
+            p = [p[0].wrapping_add(e[0]), p[1].wrapping_add(e[1])];
             (tri.resolve(&p), len - 1)
         } else {
             (a, 0)
@@ -287,13 +289,12 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
             &mut []
         };
         if let Some(p) = pixels.get_mut(start..end) {
-            fill::<S, N, DEPTH>(shader, p, d, a, dv, tri.linear.dz);
+            fill::<S, N, DEPTH>(shader, p, d, a, dv, tri.dz_dx);
         }
         a = b;
         start = end;
     }
 }
-
 /// The hot loop: shade `pixels` from `s`, stepping by `dv` and `dz`.
 ///
 /// Kept out of line: inside the big per-triangle function its loop

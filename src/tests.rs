@@ -745,3 +745,118 @@ fn culling_back_faces_of_closed_builder_meshes_changes_nothing() {
         }
     }
 }
+
+/// Records, per triangle, its corners' range of each varying and counts the
+/// shaded pixels whose varyings fall outside it.
+struct RangeProbe {
+    range: core::cell::Cell<[[i32; 2]; 2]>,
+    shaded: core::cell::Cell<u32>,
+    outside: core::cell::Cell<u32>,
+}
+impl Shader<2> for RangeProbe {
+    type Color = Rgb888;
+    fn triangle(&self, c: &[Corner; 3]) -> [[i32; 2]; 3] {
+        let v = c.map(|c| [(c.uv[0] * 65536.0) as i32, (c.uv[1] * 65536.0) as i32]);
+        let r = [0, 1].map(|k| {
+            [
+                v[0][k].min(v[1][k]).min(v[2][k]),
+                v[0][k].max(v[1][k]).max(v[2][k]),
+            ]
+        });
+        self.range.set(r);
+        v
+    }
+    fn shade(&self, v: &[i32; 2]) -> Rgb888 {
+        let r = self.range.get();
+        self.shaded.set(self.shaded.get() + 1);
+        if (0..2).any(|k| v[k] < r[k][0] || v[k] > r[k][1]) {
+            self.outside.set(self.outside.get() + 1);
+        }
+        Rgb888::WHITE
+    }
+}
+
+/// No varying leaves its triangle's corner range, in any mode: a 255 x 255
+/// cell grid seen from 20 units (cells far under a pixel, 1/h different at
+/// the corners), and random slivers under 1/256 px thin.
+#[test]
+fn varyings_stay_within_their_corners() {
+    let (w, h) = (64usize, 48usize);
+    let n = 255usize;
+    let (mut gpos, mut guv, mut gtri) = (Vec::new(), Vec::new(), Vec::new());
+    for j in 0..=n {
+        for i in 0..=n {
+            let (x, z) = (
+                i as f32 / n as f32 * 20.0 - 10.0,
+                j as f32 / n as f32 * 20.0 - 10.0,
+            );
+            gpos.push([x, 0.0, z]);
+            guv.push([x * 15.0, z * 15.0]);
+        }
+    }
+    for j in 0..n {
+        for i in 0..n {
+            let a = (j * (n + 1) + i) as u16;
+            let (b, c) = (a + 1, a + n as u16 + 1);
+            gtri.push([a, c, b]);
+            gtri.push([b, c, c + 1]);
+        }
+    }
+    let grid = Mesh::new(&gpos, &gtri).unwrap().with_uvs(&guv).unwrap();
+    let mut rng = Rng(99);
+    let mut pos = Vec::new();
+    let mut uv = Vec::new();
+    let mut tris = Vec::new();
+    for i in 0..400u16 {
+        let (x, y) = (rng.f(0.0, 64.0), rng.f(0.0, 48.0));
+        let (dx, dy) = (rng.f(-30.0, 30.0), rng.f(-30.0, 30.0));
+        let t = rng.f(0.0, 0.004);
+        let hs = [rng.f(0.3, 3.0), rng.f(0.3, 3.0), rng.f(0.3, 3.0)];
+        pos.push(premul(x, y, hs[0]));
+        pos.push(premul(x + dx, y + dy, hs[1]));
+        pos.push(premul(x + dx * 0.5 - dy * t, y + dy * 0.5 + dx * t, hs[2]));
+        for _ in 0..3 {
+            uv.push([rng.f(-50.0, 50.0), rng.f(-50.0, 50.0)]);
+        }
+        tris.push([3 * i, 3 * i + 1, 3 * i + 2]);
+    }
+    let slivers = Mesh::new(&pos, &tris).unwrap().with_uvs(&uv).unwrap();
+    let grid_mvp = camera([0.0, 8.0, 18.0], [0.0; 3], 0.5, 100.0, w, h);
+    for (name, mesh, mvp) in [
+        ("grid", grid, grid_mvp),
+        ("slivers", slivers, pixel_mvp(w, h)),
+    ] {
+        for interp in [
+            Interp::Perspective,
+            Interp::Span8,
+            Interp::Span16,
+            Interp::Span32,
+            Interp::Affine,
+        ] {
+            let probe = RangeProbe {
+                range: Default::default(),
+                shaded: Default::default(),
+                outside: Default::default(),
+            };
+            let mut px = vec![Rgb888::BLACK; w * h];
+            let mut fb = Framebuffer::new(&mut px, w, h, w).unwrap();
+            let opts = DrawOptions {
+                interp,
+                cull: Cull::None,
+            };
+            draw(&mut fb, &mesh, &mvp, &probe, &opts);
+            assert!(
+                probe.shaded.get() > 100,
+                "{name} {interp:?}: {} px",
+                probe.shaded.get()
+            );
+            assert_eq!(
+                probe.outside.get(),
+                0,
+                "{name} {interp:?}: {} of {} pixels outside their corners' range",
+                probe.outside.get(),
+                probe.shaded.get()
+            );
+        }
+    }
+}

@@ -179,7 +179,7 @@ pub struct UvStats {
     pub max_err_magnified: f64,
     /// Largest bound `d (sqrt(r) - 1) / (sqrt(r) + 1)` over the measured pixels.
     pub max_bound: f64,
-    /// Largest `error - bound - allowance` ([`uv_allowance`]; the contract: at most 0).
+    /// Largest `error - bound - 2^-8` (the contract: at most 0).
     pub max_excess: f64,
     /// Pixel of the largest excess, with its error and bound.
     pub worst: Option<((u32, u32), f64, f64)>,
@@ -193,7 +193,7 @@ pub struct Outcome {
     /// Core against the reference in the same mode (coverage, colour, uv).
     pub comparison: Comparison,
     /// Perspective and span modes, 2-D textures: uv against exact
-    /// perspective, with the span bound and the allowance.
+    /// perspective, with the span bound.
     pub uv: Option<UvStats>,
     /// Largest colour difference per channel against the same-mode
     /// reference over pixels not excused and (2-D textures) not minified.
@@ -579,8 +579,8 @@ pub fn run(case: &Case) -> Outcome {
         }
         info = Some(pi);
     } else if let Some(texel_of) = solid_texel_fn(case.scene) {
-        // Solids: excuse the pixels where snapping moves the point by more
-        // than 2^-8 noise texel (thin silhouette triangles), like uv above.
+        // Solids: the colour line applies where the noise is not minified
+        // (at most 1 noise texel per pixel), as for textures.
         if case.mode == Interp::Perspective {
             info = Some(pixel_info(&g, None, &reference, &*texel_of, [None, None]));
         }
@@ -662,7 +662,7 @@ pub fn run_texture(
 }
 
 /// The contract lines an outcome breaks (empty if none): unexcused coverage
-/// mismatches; uv over bound + allowance (perspective and span modes);
+/// mismatches; uv over bound + 2^-8 (perspective and span modes);
 /// in perspective mode, colour over 0 (nearest) or 1 LSB (other filters and
 /// materials) on the pixels the colour lines apply to.
 pub fn contract_failures(o: &Outcome) -> Vec<String> {
@@ -678,7 +678,7 @@ pub fn contract_failures(o: &Outcome) -> Vec<String> {
         && (u.max_excess > 0.0 || u.max_excess.is_nan())
     {
         f.push(format!(
-            "uv {:.5} texel, {:+.5} over bound + allowance at {:?}",
+            "uv {:.5} texel, {:+.5} over bound + 2^-8 at {:?}",
             u.max_err, u.max_excess, u.worst
         ));
     }
@@ -735,11 +735,6 @@ pub struct PixelInfo {
     /// Span modes: `d (sqrt(r) - 1) / (sqrt(r) + 1)` of the pixel's span
     /// (0 in perspective mode).
     pub bound: f64,
-    /// How far (texels, larger axis) the exact perspective uv at the pixel
-    /// moves when the triangle's window x, y are snapped to 1/256 px as
-    /// conventions §2 lets the core do (large only in triangles a fraction
-    /// of a pixel thin, e.g. far floor cells at the horizon).
-    pub snap: f64,
 }
 
 /// Per pixel of the winning triangles of `exact` (a perspective reference
@@ -815,23 +810,6 @@ pub fn pixel_info(
                 (out, (e[0] + e[1] + e[2]) / sum)
             };
             let texel = |q: [f64; 2]| texel_of(&attrs(q).0);
-            // The same with the window x, y snapped to 1/256 px.
-            let snap = |c: f64| (c * 256.0).round() / 256.0;
-            let sp = [0, 1, 2].map(|k| [snap(v[k].x), snap(v[k].y)]);
-            let snapped_texel = |q: [f64; 2]| -> Option<[f64; 2]> {
-                let e = [0, 1, 2].map(|k| orient(sp[(k + 1) % 3], sp[(k + 2) % 3], q));
-                let wgt = [0, 1, 2].map(|k| e[k] * v[k].inv_h);
-                let sum = wgt[0] + wgt[1] + wgt[2];
-                if sum == 0.0 || !sum.is_finite() {
-                    return None;
-                }
-                let mut out = [0.0; NATTR];
-                for (i, o) in out.iter_mut().enumerate() {
-                    *o = (wgt[0] * v[0].attr[i] + wgt[1] * v[1].attr[i] + wgt[2] * v[2].attr[i])
-                        / sum;
-                }
-                Some(texel_of(&out))
-            };
             let grad = |q: [f64; 2]| {
                 let eps = 1.0 / 16.0;
                 let d = |a: [f64; 2], b: [f64; 2], k: usize| {
@@ -887,14 +865,6 @@ pub fn pixel_info(
                     }
                     let q = [f64::from(px) + 0.5, yc];
                     let t = texel(q);
-                    let snap_at = |q: [f64; 2], t: [f64; 2]| {
-                        snapped_texel(q).map_or(f64::INFINITY, |st| {
-                            (0..2)
-                                .map(|k| texel_diff(st[k], t[k], period[k]).abs())
-                                .fold(0.0, f64::max)
-                        })
-                    };
-                    let mut snap = snap_at(q, t);
                     let mut bound = 0.0f64;
                     if let Some(n) = n {
                         for xa in lf..=tf.min(px) {
@@ -908,10 +878,6 @@ pub fn pixel_info(
                                 let d = (0..2)
                                     .map(|k| texel_diff(t1[k], t0[k], None).abs())
                                     .fold(0.0, f64::max);
-                                // Between knots the core interpolates the snapped knots' values.
-                                let (q0, q1) =
-                                    ([f64::from(k0) + 0.5, yc], [f64::from(k1) + 0.5, yc]);
-                                snap = snap.max(snap_at(q0, t0)).max(snap_at(q1, t1));
                                 let r = (h0 / h1).max(h1 / h0);
                                 let sr = r.sqrt();
                                 bound = bound.max(d * (sr - 1.0) / (sr + 1.0));
@@ -921,7 +887,6 @@ pub fn pixel_info(
                     out[i] = Some(PixelInfo {
                         grad: grad(q),
                         bound,
-                        snap,
                     });
                 }
             }
@@ -930,20 +895,14 @@ pub fn pixel_info(
     out
 }
 
-/// The contract's 2^-8 texel, plus the uv change the 1/256 px snap of
-/// conventions §2 makes at the pixel ([`PixelInfo::snap`], exact in f64).
-pub fn uv_allowance(info: &PixelInfo) -> f64 {
-    TOL + info.snap
-}
-
 /// True if the colour lines apply at the pixel: the texture is not minified
-/// (gradient at most 1 texel/px) and the snap moves uv by at most 2^-8 texel.
+/// (gradient at most 1 texel/px).
 pub fn colour_applies(info: &PixelInfo) -> bool {
-    info.grad <= 1.0 && info.snap <= TOL
+    info.grad <= 1.0
 }
 
 /// The core's uv error against the exact perspective frame, beside the
-/// bound and allowance of each pixel.
+/// bound of each pixel.
 pub fn uv_stats(
     exact: &RefImage,
     cand: &Candidate,
@@ -980,7 +939,7 @@ pub fn uv_stats(
                 st.max_err_magnified = st.max_err_magnified.max(e);
             }
             st.max_bound = st.max_bound.max(pi.bound);
-            let excess = e - pi.bound - uv_allowance(&pi);
+            let excess = e - pi.bound - TOL;
             if excess > st.max_excess || excess.is_nan() {
                 st.max_excess = excess;
                 st.worst = Some(((x, y), e, pi.bound));
@@ -1093,8 +1052,7 @@ pub fn span_bounds(g: &Geometry, size: [usize; 2], n: u32, exact: &RefImage) -> 
         .collect()
 }
 
-/// [`uv_stats`] with per-pixel span bounds only (no snap allowance beyond
-/// 2^-8, no gradient): pixels with a `NaN` bound are skipped.
+/// [`uv_stats`] with per-pixel span bounds only (no gradient): pixels with a `NaN` bound are skipped.
 pub fn span_stats(
     exact: &RefImage,
     cand: &Candidate,
@@ -1108,7 +1066,6 @@ pub fn span_stats(
             (!b.is_nan()).then_some(PixelInfo {
                 grad: 0.0,
                 bound: b,
-                snap: 0.0,
             })
         })
         .collect();

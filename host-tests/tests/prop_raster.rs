@@ -11,6 +11,18 @@ use fixel_host_tests::core::Geometry;
 use fixel_host_tests::reference::{Filter, Wrap};
 use proptest::prelude::*;
 
+/// `cases` random cases, unless the environment says how many
+/// (`PROPTEST_CASES`); the seed is random unless `PROPTEST_RNG_SEED` fixes it
+/// (CI does). Failures are saved in `prop_raster.proptest-regressions` and
+/// replayed first.
+fn config(cases: u32) -> ProptestConfig {
+    let mut c = ProptestConfig::default();
+    if std::env::var_os("PROPTEST_CASES").is_none() {
+        c.cases = cases;
+    }
+    c
+}
+
 const MODES: [Interp; 5] = [
     Interp::Perspective,
     Interp::Span8,
@@ -33,8 +45,8 @@ fn vertex() -> impl Strategy<Value = [f32; 3]> {
     [coord(), coord(), coord()]
 }
 
-/// A perspective camera looking at the origin from a random direction.
-fn mvp() -> impl Strategy<Value = Mat4> {
+/// An eye at a random direction and distance from the origin, and a near plane.
+fn eye() -> impl Strategy<Value = ([f32; 3], f32)> {
     (
         0.0f32..std::f32::consts::TAU,
         -1.2f32..1.2,
@@ -47,22 +59,24 @@ fn mvp() -> impl Strategy<Value = Mat4> {
                 dist * pitch.sin(),
                 dist * pitch.cos() * yaw.cos(),
             ];
-            fixel::Camera::look_at_perspective(
-                eye,
-                [0.0; 3],
-                [0.0, 1.0, 0.0],
-                60.0,
-                1.3,
-                near,
-                1.0e4,
-            )
-            .expect("camera")
-            .view_projection()
+            (eye, near)
         })
 }
 
+/// The view-projection of a camera at `eye` looking at the origin.
+fn look(eye: [f32; 3], near: f32) -> Mat4 {
+    fixel::Camera::look_at_perspective(eye, [0.0; 3], [0.0, 1.0, 0.0], 60.0, 1.3, near, 1.0e4)
+        .expect("camera")
+        .view_projection()
+}
+
+/// A perspective camera looking at the origin from a random direction.
+fn mvp() -> impl Strategy<Value = Mat4> {
+    eye().prop_map(|(e, near)| look(e, near))
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(128))]
+    #![proptest_config(config(128))]
 
     /// No panic, and no write outside the band's rectangle: the framebuffer
     /// is a sub-slice (stride > width) of a bigger buffer of sentinels.
@@ -105,15 +119,23 @@ proptest! {
         prop_assert!(dbuf[..guard].iter().chain(dbuf[guard + w * rows..].iter()).all(|&d| d == 0xAAAA));
     }
 
-    /// A watertight mesh (a jittered grid of shared vertices, larger than
-    /// the screen) covers each pixel exactly once: drawn triangle by
-    /// triangle into a counting buffer.
+    /// A watertight mesh (a jittered grid of shared vertices in the plane
+    /// z = 0) seen through a random camera, near-plane clipping included, covers no pixel twice
+    /// and leaves no hole: drawn triangle by triangle into a counting
+    /// buffer, every pixel is covered at most once, and exactly once where
+    /// the grid's outline (its four corners as two triangles) covers the
+    /// pixel and its eight neighbours (the outline's edges are not those of
+    /// the boundary triangles after snapping and clipping).
     #[test]
     fn watertight_mesh_covers_each_pixel_once(
         jitter in prop::collection::vec((-0.2f32..0.2, -0.2f32..0.2), 81),
-        m in mvp(),
+        (e, near) in eye(),
     ) {
-        let _ = m;
+        // Not edge-on: seen within 80 degrees of its normal, so snapping
+        // cannot fold the grid's sub-pixel-thin image over itself.
+        let len = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
+        prop_assume!(e[2].abs() > 0.17 * len);
+        let m = look(e, near);
         let n = 8usize;
         let mut pos = Vec::new();
         for j in 0..=n {
@@ -132,19 +154,30 @@ proptest! {
             }
         }
         let (w, h) = (37usize, 29usize);
+        let covered = |mesh: &Mesh| {
+            let mut px = vec![Rgb888::BLACK; w * h];
+            let mut fb = Framebuffer::new(&mut px, w, h, w).unwrap();
+            draw(&mut fb, mesh, &m, &Flat(Rgb888::WHITE), &DrawOptions::default());
+            px.iter().map(|p| u32::from(*p == Rgb888::WHITE)).collect::<Vec<u32>>()
+        };
         let mut count = vec![0u32; w * h];
         for t in &tris {
             let one = [*t];
-            let mesh = Mesh::new(&pos, &one).unwrap();
-            let mut px = vec![Rgb888::BLACK; w * h];
-            let mut fb = Framebuffer::new(&mut px, w, h, w).unwrap();
-            draw(&mut fb, &mesh, &Mat4::IDENTITY, &Flat(Rgb888::WHITE), &DrawOptions::default());
-            for (k, p) in px.iter().enumerate() {
-                count[k] += u32::from(*p == Rgb888::WHITE);
+            for (c, k) in count.iter_mut().zip(covered(&Mesh::new(&pos, &one).unwrap())) {
+                *c += k;
             }
         }
-        let bad: Vec<(usize, u32)> = count.iter().copied().enumerate().filter(|&(_, c)| c != 1).collect();
-        prop_assert!(bad.is_empty(), "pixels (index, count) not covered once: {:?}", bad);
+        let corners = [0u16, n as u16, (n * (n + 1)) as u16, (n * (n + 1) + n) as u16];
+        let outline = [[corners[0], corners[1], corners[3]], [corners[0], corners[3], corners[2]]];
+        let inside = covered(&Mesh::new(&pos, &outline).unwrap());
+        let deep = |x: usize, y: usize| {
+            (x.saturating_sub(1)..=(x + 1).min(w - 1))
+                .all(|xx| (y.saturating_sub(1)..=(y + 1).min(h - 1)).all(|yy| inside[yy * w + xx] == 1))
+        };
+        let twice: Vec<usize> = (0..w * h).filter(|&k| count[k] > 1).collect();
+        prop_assert!(twice.is_empty(), "pixels covered more than once: {:?}", twice);
+        let holes: Vec<usize> = (0..w * h).filter(|&k| count[k] == 0 && deep(k % w, k / w)).collect();
+        prop_assert!(holes.is_empty(), "holes inside the outline: {:?}", holes);
     }
 
     /// Band rendering (random band height) equals full-frame rendering, bit
@@ -187,7 +220,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(config(48))]
 
     /// A random textured triangle in perspective (uv up to +-2^12, every
     /// filter): within the contract's bounds of the reference (coverage,
