@@ -860,3 +860,35 @@ fn varyings_stay_within_their_corners() {
         }
     }
 }
+
+/// The UV sphere is watertight seen up close (seam and poles included):
+/// drawn triangle by triangle, no pixel is covered twice and none is missed.
+#[test]
+fn uv_sphere_close_up_is_watertight() {
+    let (w, h) = (160usize, 120usize);
+    let sphere = MeshBuf::<561, 1024>::uv_sphere(32, 16).unwrap();
+    let mesh = sphere.mesh().unwrap();
+    // Close to the seam (theta = 0, the +x side) and to each pole.
+    for eye in [
+        [1.0002, 0.0, 0.0],
+        [1.0005, 0.1, 0.0001],
+        [0.0001, 1.0002, 0.00005],
+        [0.00005, -1.0003, -0.0001],
+    ] {
+        let mvp = camera(eye, [0.0; 3], 0.00001, 10.0, w, h);
+        for cull in [Cull::Back, Cull::None] {
+            let cov = coverage(&mesh, &mvp, w, h, cull);
+            // This close the sphere fills the view (its horizon is 50 degrees
+            // or more off axis): every pixel is covered by one front face
+            // (and, without culling, one back face).
+            let expect = if cull == Cull::Back { 1 } else { 2 };
+            let missed = cov.iter().filter(|&&c| c < expect).count();
+            let twice = cov.iter().filter(|&&c| c > expect).count();
+            assert_eq!(
+                (missed, twice),
+                (0, 0),
+                "eye {eye:?} {cull:?}: pixels missed, drawn twice"
+            );
+        }
+    }
+}
