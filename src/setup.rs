@@ -471,10 +471,11 @@ impl<const N: usize> Triangle<N> {
                 let lim = 1i64 << 31;
                 let q = (((num >> t).clamp(-lim, lim) * r) >> (63 - t - l)).clamp(-lim, lim);
                 // The clamp to the corners' range only acts beyond the
-                // triangle's unsnapped edges (pixels the snap adds).
+                // triangle's unsnapped edges (pixels the snap adds); max and
+                // min rather than `clamp`, which has a panic path.
                 var[k] = (i64::from(self.var0[k]) + q)
-                    .clamp(i64::from(self.lo[k]), i64::from(self.hi[k]))
-                    as i32;
+                    .max(i64::from(self.lo[k]))
+                    .min(i64::from(self.hi[k])) as i32;
             }
         }
         Sample { var, z }
