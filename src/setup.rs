@@ -225,6 +225,15 @@ pub struct BaryFn {
 }
 
 impl BaryFn {
+    /// The function times `2^k`.
+    fn scaled(self, k: u32) -> BaryFn {
+        BaryFn {
+            a: self.a << k,
+            b: self.b << k,
+            c: self.c << k,
+        }
+    }
+
     /// The value at the centre of pixel `(px, py)` (wrapping: exact whenever
     /// the result is in range, as it is near the triangle).
     #[inline(always)]
@@ -270,10 +279,10 @@ pub struct Triangle<const N: usize> {
     /// Depth at corner 0 (16.16, half a `u16` unit added for rounding) and
     /// the differences of corners 1, 2 from it (16.8).
     z0: i64,
-    dz: [i64; 2],
+    dz: [i32; 2],
     /// Varyings at corner 0 and the differences of corners 1, 2 from it.
     var0: [i32; N],
-    dvar: [[i64; N]; 2],
+    dvar: [[i32; N]; 2],
     /// Per varying, the bit length of the largest corner difference.
     bits: [u32; N],
     /// Per varying, the corners' range.
@@ -368,8 +377,15 @@ pub fn setup<const N: usize>(
             c: -f.c,
         }
     };
+    // D >> norm in [2^29, 2^30): small triangles scale B_1, B_2 and D up
+    // (exactly), large ones shift them down at each use.
     let bits = 64 - d.leading_zeros();
     let norm = bits.saturating_sub(BARY_BITS);
+    let up = BARY_BITS.saturating_sub(bits);
+    // (The scaled coefficients may wrap on long slivers; values near the
+    // triangle, taken in wrapping arithmetic, stay exact.)
+    let (f1, f2) = (b1, b2);
+    let (b1, b2, d) = (b1.scaled(up), b2.scaled(up), d << up);
     let inv_area = Recip::new((d >> norm) as u64);
     // Perspective weights 1/h relative to the largest (the nearest corner).
     let full = (1u32 << PERSP_BITS) as f32;
@@ -379,28 +395,31 @@ pub fn setup<const N: usize>(
     } else {
         [1 << PERSP_BITS; 3]
     };
-    let mut dvar = [[0i64; N]; 2];
+    let mut dvar = [[0i32; N]; 2];
     let mut vbits = [0u32; N];
     let (mut lo, mut hi) = (v0.var, v0.var);
     for k in 0..N {
         let d1 = i64::from(v1.var[k]) - i64::from(v0.var[k]);
         let d2 = i64::from(v2.var[k]) - i64::from(v0.var[k]);
-        dvar[0][k] = d1;
-        dvar[1][k] = d2;
-        vbits[k] = 64 - (d1.unsigned_abs() | d2.unsigned_abs()).leading_zeros();
+        // Corners of one triangle differ by less than 2^31 (the Shader
+        // contract); beyond, the difference saturates.
+        let sat = |d: i64| d.clamp(i64::from(i32::MIN) + 1, i64::from(i32::MAX)) as i32;
+        dvar[0][k] = sat(d1);
+        dvar[1][k] = sat(d2);
+        vbits[k] = 32 - (dvar[0][k].unsigned_abs() | dvar[1][k].unsigned_abs()).leading_zeros();
         lo[k] = v0.var[k].min(v1.var[k]).min(v2.var[k]);
         hi[k] = v0.var[k].max(v1.var[k]).max(v2.var[k]);
     }
     let half_unit = 1i64 << (DEPTH_FINE_BITS - 1);
     let zk = DEPTH_FINE_BITS - DEPTH_FRAC_BITS;
-    let dz = [i64::from(v1.z - v0.z), i64::from(v2.z - v0.z)];
+    let dz = [v1.z - v0.z, v2.z - v0.z];
     // Depth's step per pixel: sum_k dz_k a_k / D, with a_k the weights'
     // change per pixel (exact products; large only on slivers, saturated).
     // a_k / D in 2^-30 through the reciprocal of D >> norm (no division).
     let rs = inv_area.shift + norm - BARY_BITS;
-    let step = |f: &BaryFn| (i128::from(f.a) * i128::from(inv_area.mant)) >> rs;
-    let (s1, s2) = (step(&b1), step(&b2));
-    let dz_dx = ((mul_bary(dz[0], s1) + mul_bary(dz[1], s2)) << zk)
+    let step = |f: &BaryFn| ((i128::from(f.a) << up) * i128::from(inv_area.mant)) >> rs;
+    let (s1, s2) = (step(&f1), step(&f2));
+    let dz_dx = ((mul_bary(dz[0].into(), s1) + mul_bary(dz[1].into(), s2)) << zk)
         .clamp(i128::from(i32::MIN), i128::from(i32::MAX)) as i32;
     Ok(Triangle {
         edges,
@@ -437,39 +456,44 @@ impl<const N: usize> Triangle<N> {
         ]
     }
 
-    /// Varyings and depth from the barycentric numerators at a pixel.
+    /// Varyings and depth from the barycentric numerators at a pixel: 32 x 32
+    /// bit products, shifts by constants but for the divide's normalisation.
     #[inline(always)]
     pub fn resolve(&self, bary: &Bary2) -> Sample<N> {
-        let one = 1i64 << BARY_BITS;
-        // b_k = B_k / D in 2^-30, from 32-bit operands: |B_k >> norm| <= 2^30
-        // near the triangle (clamped beyond, where no pixel is drawn).
+        const ONE: i32 = 1 << BARY_BITS;
+        // b_k = B_k / D in 2^-30: B_k >> norm over D >> norm (in [2^29, 2^30),
+        // whose reciprocal is `mant / 2^61`), clamped to [-1/2, 3/2] beyond
+        // the triangle, where no pixel is drawn.
+        let half_mant = i64::from(self.inv_area.mant >> 1);
         let weight = |b: i64| {
-            let b = (b >> self.norm).clamp(-one, 2 * one);
-            (b * i64::from(self.inv_area.mant)) >> (self.inv_area.shift - BARY_BITS)
+            let b = (b >> self.norm).clamp(-i64::from(ONE / 2), i64::from(3 * (ONE / 2)));
+            ((b * half_mant) >> BARY_BITS) as i32
         };
         let (b1, b2) = (weight(bary[0]), weight(bary[1]));
         let zk = DEPTH_FINE_BITS - DEPTH_FRAC_BITS;
-        let z = self.z0 + ((self.dz[0] * b1 + self.dz[1] * b2) >> (BARY_BITS - zk));
-        let z = z.clamp(0, i64::from(u32::MAX)) as u32;
+        let zs = i64::from(self.dz[0]) * i64::from(b1) + i64::from(self.dz[1]) * i64::from(b2);
+        let z = (self.z0 + (zs >> (BARY_BITS - zk))).clamp(0, i64::from(u32::MAX)) as u32;
         let mut var = self.var0;
         if N > 0 {
-            // Weights times 1/h, normalised so the largest is under 2^30.
-            let lam = [one - b1 - b2, b1, b2];
-            let pw = [0, 1, 2].map(|k| lam[k] * i64::from(self.w[k])); // |pw| < 2^56
-            let top = pw[0].unsigned_abs() | pw[1].unsigned_abs() | pw[2].unsigned_abs();
-            let sh = (64 - top.leading_zeros()).saturating_sub(BARY_BITS);
-            let pw = pw.map(|x| x >> sh);
+            // Weights times 1/h (0.24): at most 2^31 in magnitude.
+            let lam = [ONE - b1 - b2, b1, b2];
+            let pw = [0, 1, 2].map(|k| {
+                let p = (i64::from(lam[k]) * i64::from(self.w[k])) >> PERSP_BITS;
+                p.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
+            });
             // Positive on the triangle and near it (where pixels are drawn).
-            let den = (pw[0] + pw[1] + pw[2]).clamp(1, u32::MAX.into()) as u32;
+            let den = (i64::from(pw[0]) + i64::from(pw[1]) + i64::from(pw[2]))
+                .clamp(1, u32::MAX.into()) as u32;
             let l = den.leading_zeros();
-            let r = i64::from(recip_norm(den << l)); // 2^63 / (den 2^l)
+            // 2^62 / (den 2^l), in [2^30, 2^31]: fits a signed 32 x 32 product.
+            let r = i64::from(recip_norm(den << l) >> 1);
             for k in 0..N {
-                // |num| < den 2^bits on the triangle; keep 31 bits of it for
-                // the 32 x 32 product.
-                let num = pw[1] * self.dvar[0][k] + pw[2] * self.dvar[1][k];
+                // |num| < den 2^bits on the triangle; keep 31 bits of it.
+                let num = (i64::from(pw[1]) * i64::from(self.dvar[0][k]))
+                    .wrapping_add(i64::from(pw[2]) * i64::from(self.dvar[1][k]));
                 let t = (self.bits[k] + 2).saturating_sub(l);
-                let lim = 1i64 << 31;
-                let q = (((num >> t).clamp(-lim, lim) * r) >> (63 - t - l)).clamp(-lim, lim);
+                let lim = i64::from(i32::MAX);
+                let q = (((num >> t).clamp(-lim, lim) * r) >> (62 - t - l)).clamp(-lim, lim);
                 // The clamp to the corners' range only acts beyond the
                 // triangle's unsnapped edges (pixels the snap adds); max and
                 // min rather than `clamp`, which has a panic path.
