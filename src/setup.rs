@@ -270,9 +270,9 @@ pub struct Triangle<const N: usize> {
     pub cols: (i32, i32),
     /// `B_1`, `B_2`.
     pub bary: [BaryFn; 2],
-    /// Right shift bringing `B_k` and `D` under 2^30.
-    norm: u32,
-    /// `2^30 / (D >> norm)` as a normalised reciprocal.
+    /// 1 when `D >= 2^61` (the high word of `B_k` is shifted once more).
+    extra: u32,
+    /// `1 / D'`, `D' = D >> (32 + extra)` in `[2^28, 2^29)`, normalised.
     inv_area: Recip,
     /// `1/h` of each corner over the largest, 0.24 (all one when affine).
     w: [u32; 3],
@@ -377,16 +377,17 @@ pub fn setup<const N: usize>(
             c: -f.c,
         }
     };
-    // D >> norm in [2^29, 2^30): small triangles scale B_1, B_2 and D up
-    // (exactly), large ones shift them down at each use.
+    // B_k, D scaled up (exactly) so that D is in [2^60, 2^62): the high
+    // word of B_k (shifted once more when D >= 2^61) is then B_k over a
+    // 29-bit D' = D >> (32 + extra), with no 64-bit shift per pixel.
     let bits = 64 - d.leading_zeros();
-    let norm = bits.saturating_sub(BARY_BITS);
-    let up = BARY_BITS.saturating_sub(bits);
-    // (The scaled coefficients may wrap on long slivers; values near the
+    let up = 61u32.saturating_sub(bits);
+    let extra = bits.saturating_sub(61);
+    // (The scaled coefficients may wrap on slivers; values near the
     // triangle, taken in wrapping arithmetic, stay exact.)
     let (f1, f2) = (b1, b2);
     let (b1, b2, d) = (b1.scaled(up), b2.scaled(up), d << up);
-    let inv_area = Recip::new((d >> norm) as u64);
+    let inv_area = Recip::new((d >> (32 + extra)) as u64);
     // Perspective weights 1/h relative to the largest (the nearest corner).
     let full = (1u32 << PERSP_BITS) as f32;
     let w: [u32; 3] = if perspective {
@@ -415,9 +416,18 @@ pub fn setup<const N: usize>(
     let dz = [v1.z - v0.z, v2.z - v0.z];
     // Depth's step per pixel: sum_k dz_k a_k / D, with a_k the weights'
     // change per pixel (exact products; large only on slivers, saturated).
-    // a_k / D in 2^-30 through the reciprocal of D >> norm (no division).
-    let rs = inv_area.shift + norm - BARY_BITS;
-    let step = |f: &BaryFn| ((i128::from(f.a) << up) * i128::from(inv_area.mant)) >> rs;
+    // a_k / D in 2^-30 through the reciprocal of D' (no division): a_k 2^up
+    // mant >> (shift + 32 + extra - 30), the 2^up folded into the shift
+    // (saturated on extreme slivers, whose rows are a pixel or two long).
+    let rs = (inv_area.shift + 32 + extra - BARY_BITS) as i32 - up as i32;
+    let step = |f: &BaryFn| {
+        let p = i128::from(f.a) * i128::from(inv_area.mant);
+        if rs >= 0 {
+            p >> rs
+        } else {
+            (p << (-rs).min(40)).clamp(-(1 << 100), 1 << 100)
+        }
+    };
     let (s1, s2) = (step(&f1), step(&f2));
     let dz_dx = ((mul_bary(dz[0].into(), s1) + mul_bary(dz[1].into(), s2)) << zk)
         .clamp(i128::from(i32::MIN), i128::from(i32::MAX)) as i32;
@@ -426,7 +436,7 @@ pub fn setup<const N: usize>(
         rows,
         cols,
         bary: [b1, b2],
-        norm,
+        extra,
         inv_area,
         w,
         z0: (i64::from(v0.z) << zk) + half_unit,
@@ -461,13 +471,14 @@ impl<const N: usize> Triangle<N> {
     #[inline(always)]
     pub fn resolve(&self, bary: &Bary2) -> Sample<N> {
         const ONE: i32 = 1 << BARY_BITS;
-        // b_k = B_k / D in 2^-30: B_k >> norm over D >> norm (in [2^29, 2^30),
-        // whose reciprocal is `mant / 2^61`), clamped to [-1/2, 3/2] beyond
-        // the triangle, where no pixel is drawn.
+        // b_k = B_k / D in 2^-30: the high word of B_k over D' (whose
+        // reciprocal is `mant / 2^60`), clamped to [-1/2, 3/2] beyond the
+        // triangle, where no pixel is drawn.
         let half_mant = i64::from(self.inv_area.mant >> 1);
         let weight = |b: i64| {
-            let b = (b >> self.norm).clamp(-i64::from(ONE / 2), i64::from(3 * (ONE / 2)));
-            ((b * half_mant) >> BARY_BITS) as i32
+            let b = i64::from((b >> 32) as i32 >> self.extra);
+            ((b * half_mant) >> (BARY_BITS - 1))
+                .clamp(-i64::from(ONE / 2), i64::from(3 * (ONE / 2))) as i32
         };
         let (b1, b2) = (weight(bary[0]), weight(bary[1]));
         let zk = DEPTH_FINE_BITS - DEPTH_FRAC_BITS;

@@ -102,7 +102,9 @@ fn main() -> ! {
         let t0 = ticks();
         fb.clear(BLACK);
         let t1 = ticks();
+        bench_start();
         scenes.draw(scene, &mut fb);
+        bench_stop();
         let t2 = ticks();
         let mut full = Summary::new();
         full.add(&fb_px[..], &fb_depth[..]);
@@ -145,6 +147,22 @@ fn main() -> ! {
     }
     debug::exit(debug::EXIT_SUCCESS);
     loop {}
+}
+
+/// Start of a region for `shared/tools/qemu-prof` (one region per scene's
+/// full-frame draw, numbered in the order of `SCENES`).
+#[unsafe(no_mangle)]
+#[inline(never)]
+pub extern "C" fn bench_start() {
+    // Different bodies, so the two markers are never folded into one.
+    core::hint::black_box(1u32);
+}
+
+/// End of the region started by [`bench_start`].
+#[unsafe(no_mangle)]
+#[inline(never)]
+pub extern "C" fn bench_stop() {
+    core::hint::black_box(2u32);
 }
 
 fn fail(what: &str) -> ! {
