@@ -477,8 +477,9 @@ impl<const N: usize> Triangle<N> {
         let half_mant = i64::from(self.inv_area.mant >> 1);
         let weight = |b: i64| {
             let b = i64::from((b >> 32) as i32 >> self.extra);
-            ((b * half_mant) >> (BARY_BITS - 1))
-                .clamp(-i64::from(ONE / 2), i64::from(3 * (ONE / 2))) as i32
+            // In [-2^29 + 1, 3 2^29 - 1], so that 1 - b_1 - b_2 fits an i32.
+            let lim = i64::from(ONE / 2) - 1;
+            ((b * half_mant) >> (BARY_BITS - 1)).clamp(-lim, 3 * lim + 2) as i32
         };
         let (b1, b2) = (weight(bary[0]), weight(bary[1]));
         let zk = DEPTH_FINE_BITS - DEPTH_FRAC_BITS;
@@ -486,25 +487,25 @@ impl<const N: usize> Triangle<N> {
         let z = (self.z0 + (zs >> (BARY_BITS - zk))).clamp(0, i64::from(u32::MAX)) as u32;
         let mut var = self.var0;
         if N > 0 {
-            // Weights times 1/h (0.24): at most 2^31 in magnitude.
-            let lam = [ONE - b1 - b2, b1, b2];
-            let pw = [0, 1, 2].map(|k| {
-                let p = (i64::from(lam[k]) * i64::from(self.w[k])) >> PERSP_BITS;
-                p.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
-            });
+            // Weights times 1/h (0.24): |lam w| < 2^55, so each fits an i32.
+            let pw = |lam: i32, w: u32| ((i64::from(lam) * i64::from(w)) >> PERSP_BITS) as i32;
+            let p0 = pw(ONE - b1 - b2, self.w[0]);
+            let p1 = pw(b1, self.w[1]);
+            let p2 = pw(b2, self.w[2]);
             // Positive on the triangle and near it (where pixels are drawn).
-            let den = (i64::from(pw[0]) + i64::from(pw[1]) + i64::from(pw[2]))
-                .clamp(1, u32::MAX.into()) as u32;
+            let den =
+                (i64::from(p0) + i64::from(p1) + i64::from(p2)).clamp(1, u32::MAX.into()) as u32;
             let l = den.leading_zeros();
             // 2^62 / (den 2^l), in [2^30, 2^31]: fits a signed 32 x 32 product.
             let r = i64::from(recip_norm(den << l) >> 1);
             for k in 0..N {
-                // |num| < den 2^bits on the triangle; keep 31 bits of it.
-                let num = (i64::from(pw[1]) * i64::from(self.dvar[0][k]))
-                    .wrapping_add(i64::from(pw[2]) * i64::from(self.dvar[1][k]));
+                // |num| < den 2^bits on the triangle: 31 bits of it are kept
+                // (beyond the triangle the value wraps; the clamp below
+                // keeps it in range).
+                let num = (i64::from(p1) * i64::from(self.dvar[0][k]))
+                    .wrapping_add(i64::from(p2) * i64::from(self.dvar[1][k]));
                 let t = (self.bits[k] + 2).saturating_sub(l);
-                let lim = i64::from(i32::MAX);
-                let q = (((num >> t).clamp(-lim, lim) * r) >> (62 - t - l)).clamp(-lim, lim);
+                let q = (i64::from((num >> t) as i32) * r) >> (62 - t - l);
                 // The clamp to the corners' range only acts beyond the
                 // triangle's unsnapped edges (pixels the snap adds); max and
                 // min rather than `clamp`, which has a panic path.
