@@ -8,6 +8,7 @@
 //! a flat colour (`N = 0`) costs no interpolation at all.
 
 use crate::Corner;
+use crate::formats::{DEPTH_FINE_BITS, DepthFine, Step};
 use embedded_graphics_core::pixelcolor::{PixelColor, Rgb888};
 
 /// A material as the rasterizer sees it.
@@ -45,6 +46,54 @@ pub trait Shader<const N: usize> {
 
     /// The colour of a covered pixel whose interpolated varyings are `v`.
     fn shade(&self, v: &[i32; N]) -> Self::Color;
+
+    /// Shades a span between two exact knots: pixel `i` has the varyings
+    /// `var + i step` (32.32 steps, each value rounded to its unit) and the
+    /// depth `(z + i dz) >> 16`; with `DEPTH`, a pixel is written only where
+    /// its depth is less than `depth[i]`, which then takes it.
+    ///
+    /// The provided loop calls [`Shader::shade`] per pixel. A material may
+    /// override it with a loop of its own (the nearest-texel shader steps
+    /// texel addresses in 16.16 and masks them for power-of-two tables),
+    /// provided every value it uses stays within 2^-12 of its unit of the
+    /// provided loop's and its results are the same on every target.
+    #[inline(always)]
+    fn shade_span<const DEPTH: bool>(
+        &self,
+        pixels: &mut [Self::Color],
+        depth: &mut [u16],
+        var: [i32; N],
+        step: [Step; N],
+        z: DepthFine,
+        dz: i32,
+    ) {
+        // 32.32 accumulators (an `adds`/`adc` pair per step on a 32-bit
+        // core), starting half a unit up: each pixel gets the exact linear
+        // value rounded.
+        let mut acc = var.map(|v| (i64::from(v) << 32) + (1 << 31));
+        let value = |acc: &[i64; N]| acc.map(|a| (a >> 32) as i32);
+        if DEPTH {
+            let mut z = z;
+            for (p, d) in pixels.iter_mut().zip(depth.iter_mut()) {
+                let zz = (z >> DEPTH_FINE_BITS) as u16;
+                if zz < *d {
+                    *d = zz;
+                    *p = self.shade(&value(&acc));
+                }
+                for k in 0..N {
+                    acc[k] = acc[k].wrapping_add(step[k]);
+                }
+                z = z.wrapping_add(dz as u32);
+            }
+        } else {
+            for p in pixels.iter_mut() {
+                *p = self.shade(&value(&acc));
+                for k in 0..N {
+                    acc[k] = acc[k].wrapping_add(step[k]);
+                }
+            }
+        }
+    }
 }
 
 /// One colour everywhere: no varyings, nothing interpolated.

@@ -295,7 +295,7 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
         start = end;
     }
 }
-/// The hot loop: shade `pixels` from `s`, stepping by `dv` and `dz`.
+/// The hot loop: the shader's span loop ([`Shader::shade_span`]).
 ///
 /// Kept out of line: inside the big per-triangle function its loop
 /// variables would be spilled to the stack; alone it keeps them in registers.
@@ -308,29 +308,5 @@ fn fill<S: Shader<N>, const N: usize, const DEPTH: bool>(
     dv: [Step; N],
     dz: i32,
 ) {
-    // 32.32 accumulators (an `adds`/`adc` pair per step on a 32-bit core),
-    // starting half a unit up: each pixel gets the exact linear value rounded.
-    let mut acc = s.var.map(|v| (i64::from(v) << 32) + (1 << 31));
-    let var = |acc: &[i64; N]| acc.map(|a| (a >> 32) as i32);
-    if DEPTH {
-        let mut z = s.z;
-        for (p, d) in pixels.iter_mut().zip(depth.iter_mut()) {
-            let zz = (z >> DEPTH_FINE_BITS) as u16;
-            if zz < *d {
-                *d = zz;
-                *p = shader.shade(&var(&acc));
-            }
-            for k in 0..N {
-                acc[k] = acc[k].wrapping_add(dv[k]);
-            }
-            z = z.wrapping_add(dz as u32);
-        }
-    } else {
-        for p in pixels.iter_mut() {
-            *p = shader.shade(&var(&acc));
-            for k in 0..N {
-                acc[k] = acc[k].wrapping_add(dv[k]);
-            }
-        }
-    }
+    shader.shade_span::<DEPTH>(pixels, depth, s.var, dv, s.z, dz);
 }

@@ -864,7 +864,6 @@ pub fn pixel_info(
                         continue;
                     }
                     let q = [f64::from(px) + 0.5, yc];
-                    let t = texel(q);
                     let mut bound = 0.0f64;
                     if let Some(n) = n {
                         for xa in lf..=tf.min(px) {

@@ -31,6 +31,7 @@ use core::marker::PhantomData;
 use embedded_graphics_core::pixelcolor::{Gray8, GrayColor, PixelColor, Rgb565, Rgb888, RgbColor};
 use fixed::types::I20F12;
 
+use crate::formats::{DEPTH_FINE_BITS, DepthFine, Step};
 use crate::{Corner, Error, Shader};
 
 /// A texel-space coordinate (`s = u W`): 20 integer bits (the texel index),
@@ -616,6 +617,86 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
         self.sampler
             .nearest(TexelCoord::from_bits(v[0]), TexelCoord::from_bits(v[1]))
     }
+
+    /// Power-of-two tables with repeat: the texel address steps in 16.16
+    /// texels, wrapping (exact modulo 2^16 texels, a multiple of the
+    /// period), masked per pixel; the step keeps 16 of the 32.32 step's
+    /// fraction bits, so over 32 pixels the sample point moves less than
+    /// 2^-11 texel from the provided loop's. Other tables use that loop.
+    #[inline(always)]
+    fn shade_span<const DEPTH: bool>(
+        &self,
+        pixels: &mut [C],
+        depth: &mut [u16],
+        var: [i32; 2],
+        step: [Step; 2],
+        z: DepthFine,
+        dz: i32,
+    ) {
+        let t = &self.sampler.texture;
+        let (Some((lw, lh)), Some(table)) = (
+            self.sampler.pow2_repeat,
+            t.texels.get(..(t.width as usize) * (t.height as usize)),
+        ) else {
+            return nearest_span_general::<C, DEPTH>(self, pixels, depth, var, step, z, dz);
+        };
+        let (mw, mh) = ((1u32 << lw) - 1, (1u32 << lh) - 1);
+        // 20.12 -> 16.16 (wrapping), half a 2^-12 unit up as the provided loop rounds.
+        let texel_frac = 16 - TEXEL_FRAC_BITS;
+        let start = |v: i32| ((v as u32) << texel_frac).wrapping_add(1 << (texel_frac - 1));
+        let (mut u, mut v) = (start(var[0]), start(var[1]));
+        let (du, dv) = ((step[0] >> 28) as u32, (step[1] >> 28) as u32);
+        let fallback = t.fallback;
+        let texel = |u: u32, v: u32| {
+            let i = (((v >> 16) & mh) << lw) | ((u >> 16) & mw);
+            table.get(i as usize).copied().unwrap_or(fallback)
+        };
+        if DEPTH {
+            let mut z = z;
+            for (p, d) in pixels.iter_mut().zip(depth.iter_mut()) {
+                let zz = (z >> DEPTH_FINE_BITS) as u16;
+                if zz < *d {
+                    *d = zz;
+                    *p = texel(u, v);
+                }
+                u = u.wrapping_add(du);
+                v = v.wrapping_add(dv);
+                z = z.wrapping_add(dz as u32);
+            }
+        } else {
+            for p in pixels.iter_mut() {
+                *p = texel(u, v);
+                u = u.wrapping_add(du);
+                v = v.wrapping_add(dv);
+            }
+        }
+    }
+}
+
+/// The provided span loop of [`Shader::shade_span`] for [`Unfiltered`]
+/// (tables that are not power-of-two repeats).
+#[inline(never)]
+fn nearest_span_general<C: Texel, const DEPTH: bool>(
+    shader: &Unfiltered<'_, C>,
+    pixels: &mut [C],
+    depth: &mut [u16],
+    var: [i32; 2],
+    step: [Step; 2],
+    z: DepthFine,
+    dz: i32,
+) {
+    struct Plain<'s, 'a, C>(&'s Unfiltered<'a, C>);
+    impl<C: Texel> Shader<2> for Plain<'_, '_, C> {
+        type Color = C;
+        fn triangle(&self, c: &[Corner; 3]) -> [[i32; 2]; 3] {
+            self.0.triangle(c)
+        }
+        #[inline(always)]
+        fn shade(&self, v: &[i32; 2]) -> C {
+            self.0.shade(v)
+        }
+    }
+    Plain(shader).shade_span::<DEPTH>(pixels, depth, var, step, z, dz);
 }
 
 /// Fractional bits of a modulation varying: 255 (full) is `1 << 15`.
