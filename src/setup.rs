@@ -272,6 +272,9 @@ pub struct Triangle<const N: usize> {
     pub bary: [BaryFn; 2],
     /// 1 when `D >= 2^61` (the high word of `B_k` is shifted once more).
     extra: u32,
+    /// `[-D'/2, 3 D'/2)`: the high words of `B_k` are clamped to it, weights
+    /// within `[-1/2, 3/2)` whatever the pixel.
+    b_range: (i32, i32),
     /// `1 / D'`, `D' = D >> (32 + extra)` in `[2^28, 2^29)`, normalised.
     inv_area: Recip,
     /// `1/h` of each corner over the largest, 0.24 (all one when affine).
@@ -387,7 +390,9 @@ pub fn setup<const N: usize>(
     // triangle, taken in wrapping arithmetic, stay exact.)
     let (f1, f2) = (b1, b2);
     let (b1, b2, d) = (b1.scaled(up), b2.scaled(up), d << up);
-    let inv_area = Recip::new((d >> (32 + extra)) as u64);
+    let d_small = (d >> (32 + extra)) as i32; // in [2^28, 2^29)
+    let inv_area = Recip::new(d_small as u64);
+    let b_range = (-(d_small / 2), 3 * (d_small / 2) - 1);
     // Perspective weights 1/h relative to the largest (the nearest corner).
     let full = (1u32 << PERSP_BITS) as f32;
     let w: [u32; 3] = if perspective {
@@ -437,6 +442,7 @@ pub fn setup<const N: usize>(
         cols,
         bary: [b1, b2],
         extra,
+        b_range,
         inv_area,
         w,
         z0: (i64::from(v0.z) << zk) + half_unit,
@@ -475,26 +481,28 @@ impl<const N: usize> Triangle<N> {
         // reciprocal is `mant / 2^60`), clamped to [-1/2, 3/2] beyond the
         // triangle, where no pixel is drawn.
         let half_mant = i64::from(self.inv_area.mant >> 1);
+        let (lo, hi) = self.b_range;
         let weight = |b: i64| {
-            let b = i64::from((b >> 32) as i32 >> self.extra);
-            // In [-2^29 + 1, 3 2^29 - 1], so that 1 - b_1 - b_2 fits an i32.
-            let lim = i64::from(ONE / 2) - 1;
-            ((b * half_mant) >> (BARY_BITS - 1)).clamp(-lim, 3 * lim + 2) as i32
+            // max, min: `clamp` has a panic path (lo < hi by construction).
+            let b = ((b >> 32) as i32 >> self.extra).max(lo).min(hi);
+            ((i64::from(b) * half_mant) >> (BARY_BITS - 1)) as i32
         };
         let (b1, b2) = (weight(bary[0]), weight(bary[1]));
         let zk = DEPTH_FINE_BITS - DEPTH_FRAC_BITS;
         let zs = i64::from(self.dz[0]) * i64::from(b1) + i64::from(self.dz[1]) * i64::from(b2);
-        let z = (self.z0 + (zs >> (BARY_BITS - zk))).clamp(0, i64::from(u32::MAX)) as u32;
+        // Under 2^32 near the triangle; not below 0 just beyond it.
+        let z = (self.z0 + (zs >> (BARY_BITS - zk))).max(0) as u32;
         let mut var = self.var0;
         if N > 0 {
             // Weights times 1/h (0.24): |lam w| < 2^55, so each fits an i32.
             let pw = |lam: i32, w: u32| ((i64::from(lam) * i64::from(w)) >> PERSP_BITS) as i32;
-            let p0 = pw(ONE - b1 - b2, self.w[0]);
+            // (Wraps only far beyond the triangle, where no pixel is drawn.)
+            let p0 = pw(ONE.wrapping_sub(b1).wrapping_sub(b2), self.w[0]);
             let p1 = pw(b1, self.w[1]);
             let p2 = pw(b2, self.w[2]);
-            // Positive on the triangle and near it (where pixels are drawn).
-            let den =
-                (i64::from(p0) + i64::from(p1) + i64::from(p2)).clamp(1, u32::MAX.into()) as u32;
+            // In (0, 2^30] on the triangle and near it (the weights sum to
+            // one there); wrapping, and at least 1, beyond.
+            let den = p0.wrapping_add(p1).wrapping_add(p2).max(1) as u32;
             let l = den.leading_zeros();
             // 2^62 / (den 2^l), in [2^30, 2^31]: fits a signed 32 x 32 product.
             let r = i64::from(recip_norm(den << l) >> 1);
