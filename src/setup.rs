@@ -517,9 +517,12 @@ impl<const N: usize> Triangle<N> {
                 // The clamp to the corners' range only acts beyond the
                 // triangle's unsnapped edges (pixels the snap adds); max and
                 // min rather than `clamp`, which has a panic path.
-                var[k] = (i64::from(self.var0[k]) + q)
-                    .max(i64::from(self.lo[k]))
-                    .min(i64::from(self.hi[k])) as i32;
+                // On the triangle q and var0 + q fit an i32 (beyond, the
+                // wrapped value is clamped like any other).
+                var[k] = self.var0[k]
+                    .wrapping_add(q as i32)
+                    .max(self.lo[k])
+                    .min(self.hi[k]);
             }
         }
         Sample { var, z }
