@@ -76,3 +76,13 @@ pub use setup::Cull;
 pub use shader::{Flat, Shader, VertexColor};
 pub use span::Interp;
 pub use target::Framebuffer;
+
+/// The colour types of `embedded-graphics-core` (`Rgb565`, `Rgb888`,
+/// `Gray8`, the `RgbColor` trait, ...), re-exported so that firmware and
+/// the modules `fixel-sim bake` writes need no dependency but fixel.
+///
+/// ```
+/// use fixel::pixelcolor::{Rgb565, RgbColor};
+/// assert_eq!(Rgb565::RED, embedded_graphics_core::pixelcolor::Rgb565::RED);
+/// ```
+pub use embedded_graphics_core::pixelcolor;
