@@ -216,7 +216,12 @@ pub struct BakeArgs {
     /// Prefix of the generated names (default: each input's file stem).
     #[arg(long)]
     pub name: Option<String>,
-    /// Output Rust file (default: standard output).
+    /// Downscale the texture (Lanczos-3) so its longer side is at most N
+    /// texels, keeping its aspect ratio; smaller textures are unchanged.
+    #[arg(long, value_name = "N")]
+    pub max_size: Option<u32>,
+    /// Output Rust file; a texture's texels go to FILE.bin beside it
+    /// (default, a mesh only: standard output).
     #[arg(long, value_name = "FILE.rs")]
     pub out: Option<PathBuf>,
 }

@@ -34,9 +34,25 @@ impl CliError {
 }
 
 impl fmt::Display for CliError {
+    /// The message with control characters escaped (a NUL in a file name
+    /// or an OBJ line prints as `\u{0}`), so it stays one printable line.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+        f.write_str(&escape(&self.0))
     }
+}
+
+/// `s` with every control character (NUL, newline, escape, ...) written as
+/// its Rust escape (`\u{0}`, `\n`, `\u{1b}`); everything else unchanged.
+pub fn escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 impl std::error::Error for CliError {}

@@ -25,8 +25,13 @@ pub struct FrameSpec<C> {
 }
 
 /// Draws one frame of `spec` to `display`: for each band, clears the band
-/// buffer (and depth), calls `draw` on it, flushes it. Returns the summed
-/// statistics.
+/// buffer (and depth), calls `draw` on it, flushes it. Returns the
+/// frame's statistics with the triangles counted once: every band is
+/// handed every triangle, so `triangles` is the first band's, not a sum
+/// over bands; `pixels` and `rasterized` (pieces drawn) are summed, each
+/// pixel lying in one band. The skip counters (`culled`, `offscreen`, ...)
+/// are the first band's (a triangle outside one band is not outside the
+/// frame).
 pub fn draw_frame<C, D>(
     display: &mut D,
     spec: &FrameSpec<C>,
@@ -51,7 +56,13 @@ where
             fb = fb.with_depth(&mut depth[..w * rows]).map_err(core)?;
         }
         fb.clear(spec.clear);
-        stats += draw(&mut fb);
+        let s = draw(&mut fb);
+        if y0 == 0 {
+            stats = s;
+        } else {
+            stats.pixels += s.pixels;
+            stats.rasterized += s.rasterized;
+        }
         fb.flush_to(display)
             .map_err(|e| CliError::new(format!("display error: {e:?}")))?;
         y0 += rows;

@@ -14,7 +14,14 @@
 //!   fixel's uv `(u, 1 - v)` (v = 0 at the top, conventions §5);
 //! * each distinct `(v, vt)` pair becomes one mesh vertex (normals are
 //!   checked for range, then dropped); at most 65536 of them, what `u16`
-//!   indices can name. A corner without `vt` gets uv `(0, 0)`.
+//!   indices can name. A corner without `vt` gets uv `(0, 0)`; a file with
+//!   no `vt` at all is drawn (every texel lookup at uv `(0, 0)`) with a
+//!   warning on standard error;
+//! * `v x y z w` (homogeneous) is the point `(x/w, y/w, z/w)`; `w = 0` (a
+//!   point at infinity) is refused. Six or seven numbers (`x y z r g b`,
+//!   a common extension) keep `x y z`;
+//! * index 0 is refused ("OBJ indices start at 1"), so is a file with no
+//!   faces and a file that is not text (a NUL byte or invalid UTF-8).
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -44,12 +51,37 @@ impl ObjMesh {
 /// Most mesh vertices a `u16` index table can name.
 pub const MAX_VERTICES: usize = 1 << 16;
 
-/// Reads and parses the OBJ file at `path`.
+/// Reads and parses the OBJ file at `path`; warns on standard error if it
+/// has no texture coordinates.
 pub fn load(path: &Path) -> Result<ObjMesh> {
     let bytes =
         std::fs::read(path).map_err(|e| CliError::file(path, format!("cannot read: {e}")))?;
-    let text = String::from_utf8_lossy(&bytes);
-    parse(&text, path)
+    let text = text(&bytes, path)?;
+    let mesh = parse(&text, path)?;
+    if !mesh.has_uvs {
+        eprintln!(
+            "fixel-sim: warning: {}",
+            CliError::file(
+                path,
+                "has no texture coordinates (vt): every vertex gets uv (0, 0), \
+                 so the whole mesh shows one texel"
+            )
+        );
+    }
+    Ok(mesh)
+}
+
+/// The file as text, or "not a text OBJ" naming the first NUL byte (no
+/// text file has one; every binary mesh format does). Bytes that are not
+/// UTF-8 (a Latin-1 comment) are read as U+FFFD.
+fn text<'a>(bytes: &'a [u8], path: &Path) -> Result<std::borrow::Cow<'a, str>> {
+    if let Some(at) = bytes.iter().position(|&b| b == 0) {
+        return Err(CliError::file(
+            path,
+            format!("not a text OBJ file (binary data: a NUL byte at byte {at})"),
+        ));
+    }
+    Ok(String::from_utf8_lossy(bytes))
 }
 
 /// Parses OBJ text; `path` is only used in messages.
@@ -76,7 +108,22 @@ pub fn parse(text: &str, path: &Path) -> Result<ObjMesh> {
                     )));
                 }
                 let x = numbers(&rest, &err)?;
-                v.push([x[0], x[1], x[2]]);
+                if x.len() == 4 {
+                    let w = x[3];
+                    if w == 0.0 {
+                        return Err(err(
+                            "w is 0 in 'v x y z w' (a point at infinity): cannot be drawn"
+                                .to_string(),
+                        ));
+                    }
+                    let p = [x[0] / w, x[1] / w, x[2] / w];
+                    if p.iter().any(|c| !c.is_finite()) {
+                        return Err(err(format!("x/w, y/w, z/w overflow for w = {w}")));
+                    }
+                    v.push(p);
+                } else {
+                    v.push([x[0], x[1], x[2]]);
+                }
             }
             "vt" => {
                 if !(1..=3).contains(&rest.len()) {
@@ -135,6 +182,12 @@ pub fn parse(text: &str, path: &Path) -> Result<ObjMesh> {
             }
             _ => {}
         }
+    }
+    if out.triangles.is_empty() {
+        return Err(CliError::file(
+            path,
+            "no faces (f lines): nothing to draw or bake",
+        ));
     }
     Ok(out)
 }
@@ -204,9 +257,14 @@ fn resolve(
     let i: i64 = s
         .parse()
         .map_err(|_| err(format!("bad {what} index '{s}' in face corner '{word}'")))?;
+    if i == 0 {
+        return Err(err(format!(
+            "{what} index 0 in face corner '{word}': OBJ indices start at 1"
+        )));
+    }
     let len_i = len as i64;
     let resolved = if i > 0 { i - 1 } else { len_i + i };
-    if i == 0 || resolved < 0 || resolved >= len_i {
+    if resolved < 0 || resolved >= len_i {
         return Err(err(format!(
             "{what} index {i} is out of range: {len} defined so far"
         )));
@@ -240,6 +298,28 @@ mod tests {
     }
 
     #[test]
+    fn homogeneous_vertices_are_divided_by_w() {
+        let m = p("v 2 4 -6 2\nv 1 0 0 1\nv 0 1 0 0.5\nf 1 2 3\n").unwrap();
+        assert_eq!(
+            m.positions,
+            [[1.0, 2.0, -3.0], [1.0, 0.0, 0.0], [0.0, 2.0, 0.0]]
+        );
+        // x y z r g b: the colour is not a w.
+        let m = p("v 1 2 3 0.5 0.5 0.5\nv 0 0 0\nv 1 0 0\nf 1 2 3\n").unwrap();
+        assert_eq!(m.positions[0], [1.0, 2.0, 3.0]);
+    }
+
+    #[test]
+    fn binary_files_are_not_text() {
+        let e = text(b"v 0 0 0\n\0\x01", Path::new("t.obj")).unwrap_err().0;
+        assert_eq!(
+            e,
+            "t.obj: not a text OBJ file (binary data: a NUL byte at byte 8)"
+        );
+        assert!(text(b"# caf\xe9\nv 0 0 0\n", Path::new("t.obj")).is_ok());
+    }
+
+    #[test]
     fn bad_input_names_the_line() {
         let cases = [
             ("v 0 0 x\n", "t.obj:1: bad number 'x'"),
@@ -258,7 +338,7 @@ mod tests {
             ),
             (
                 "v 0 0 0\nf 0 1 1\n",
-                "t.obj:2: vertex index 0 is out of range",
+                "t.obj:2: vertex index 0 in face corner '0': OBJ indices start at 1",
             ),
             (
                 "v 0 0 0\nf 1/1 1 1\n",
@@ -270,6 +350,9 @@ mod tests {
             ),
             ("v 0 0 0\nf a 1 1\n", "t.obj:2: bad vertex index 'a'"),
             ("v 0 0 nan\n", "t.obj:1: bad number 'nan'"),
+            ("v 0 0 0 0\n", "t.obj:1: w is 0"),
+            ("v 0 0 0\nvt 0 0\n", "t.obj: no faces"),
+            ("", "t.obj: no faces"),
         ];
         for (src, want) in cases {
             let e = p(src).unwrap_err().0;

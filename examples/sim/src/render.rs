@@ -28,7 +28,6 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     let mesh = obj
         .mesh()
         .map_err(|e| CliError::file(&a.mesh, format!("not a drawable mesh: {e}")))?;
-    let image = files::load_texture(&a.texture)?;
     let camera = Camera::look_at_perspective(
         a.eye,
         a.target,
@@ -40,19 +39,21 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     )
     .map_err(|e| CliError::flag("--eye/--target/--up", e))?;
     let mvp = camera.view_projection();
-    let (w, h) = (image.width() as usize, image.height() as usize);
-    let rgb: Vec<Rgb888> = image
-        .pixels()
-        .map(|p| Rgb888::new(p.0[0], p.0[1], p.0[2]))
-        .collect();
-    let start = Instant::now();
-    let (stats, png) = match a.format {
-        FormatArg::Rgb888 => with_texture(a, &mesh, &mvp, &rgb, w, h)?,
-        FormatArg::Rgb565 => {
-            let t: Vec<Rgb565> = rgb.iter().map(|&c| Rgb565::from(c)).collect();
-            with_texture(a, &mesh, &mvp, &t, w, h)?
+    // One copy of the texture: decoded straight into the texel format.
+    let rgb888 = |p: [u8; 3]| Rgb888::new(p[0], p[1], p[2]);
+    let (start, stats, png);
+    match a.format {
+        FormatArg::Rgb888 => {
+            let t = files::load_texels(&a.texture, rgb888)?;
+            start = Instant::now();
+            (stats, png) = with_texture(a, &mesh, &mvp, &t)?;
         }
-    };
+        FormatArg::Rgb565 => {
+            let t = files::load_texels(&a.texture, |p| Rgb565::from(rgb888(p)))?;
+            start = Instant::now();
+            (stats, png) = with_texture(a, &mesh, &mvp, &t)?;
+        }
+    }
     let ms = start.elapsed().as_secs_f64() * 1e3;
     files::write_png(&a.out, a.width as u32, a.height as u32, &png)?;
     say(format!(
@@ -97,6 +98,56 @@ fn check_args(a: &RenderArgs) -> Result<()> {
     if a.band == Some(0) {
         return Err(CliError::flag("--band", "must be at least 1 row"));
     }
+    check_camera(a.eye, a.target, a.up)
+}
+
+/// Names the real cause of a camera the core would refuse (its f32
+/// `look_at` needs the squared eye-target distance finite and above
+/// 1e-30, and `up` not parallel to the view direction): worked out in
+/// f64, so an eye 2e19 away is "too far", not "eye equals target".
+fn check_camera(eye: [f32; 3], target: [f32; 3], up: [f32; 3]) -> Result<()> {
+    let d: [f64; 3] = std::array::from_fn(|i| f64::from(target[i]) - f64::from(eye[i]));
+    let dist2 = d.iter().map(|x| x * x).sum::<f64>();
+    // As f32 for messages: 2e19, not 1.9999999961012896e19.
+    let dist = dist2.sqrt() as f32;
+    if dist2 == 0.0 {
+        return Err(CliError::flag("--eye/--target", "eye equals target"));
+    }
+    if (dist2 as f32) <= 1e-30 {
+        return Err(CliError::flag(
+            "--eye/--target",
+            format!("eye and target are {dist:e} apart: too close (at least 1e-15)"),
+        ));
+    }
+    // The core computes target - eye and its squared length in f32.
+    let df: [f32; 3] = std::array::from_fn(|i| target[i] - eye[i]);
+    let len2 = df.iter().map(|x| x * x).sum::<f32>();
+    if !len2.is_finite() {
+        return Err(CliError::flag(
+            "--eye/--target",
+            format!(
+                "eye and target are {dist:e} apart: too far, the squared distance overflows \
+                 f32 (keep it under 1e19)"
+            ),
+        ));
+    }
+    let u: [f64; 3] = up.map(f64::from);
+    let f = d.map(|x| x / dist2.sqrt());
+    let c = [
+        f[1] * u[2] - f[2] * u[1],
+        f[2] * u[0] - f[0] * u[2],
+        f[0] * u[1] - f[1] * u[0],
+    ];
+    let c2 = c.iter().map(|x| x * x).sum::<f64>();
+    if u == [0.0; 3] {
+        return Err(CliError::flag("--up", "is the zero vector"));
+    }
+    if (c2 as f32) <= 1e-30 {
+        return Err(CliError::flag(
+            "--up",
+            "is parallel to the view direction (eye to target)",
+        ));
+    }
     Ok(())
 }
 
@@ -106,15 +157,13 @@ fn with_texture<C>(
     a: &RenderArgs,
     mesh: &Mesh<'_>,
     mvp: &Mat4,
-    texels: &[C],
-    w: usize,
-    h: usize,
+    t: &files::Texels<C>,
 ) -> Result<(Stats, Vec<u8>)>
 where
     C: Texel + RgbColor + From<Rgb888> + Into<Rgb888>,
 {
-    let texture =
-        Texture::new(texels, w, h).map_err(|e| CliError::file(&a.texture, format!("{e}")))?;
+    let texture = Texture::new(&t.texels, t.width as usize, t.height as usize)
+        .map_err(|e| CliError::file(&a.texture, format!("{e}")))?;
     let wrap = match a.wrap {
         WrapArg::Repeat => Wrap::Repeat,
         WrapArg::Clamp => Wrap::Clamp,

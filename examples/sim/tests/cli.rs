@@ -391,7 +391,7 @@ fn malformed_obj_is_reported_with_file_and_line() {
         ),
         (
             &format!("{v}f 0 1 2\n"),
-            "m.obj:4: vertex index 0 is out of range",
+            "m.obj:4: vertex index 0 in face corner '0': OBJ indices start at 1",
         ),
         (
             &format!("{v}vt 0 0\nf 1/2 2/1 3/1\n"),
@@ -571,18 +571,37 @@ fn bake_texture_formats_and_mesh() {
     assert_ok(&o);
     let src = std::fs::read_to_string(&out).unwrap();
     assert!(
-        src.contains("pub static TILE_TEXELS: [Rgb565; 4] = ["),
+        src.contains(
+            "pub static TILE_TEXELS: [[::fixel::pixelcolor::Rgb565; TILE_WIDTH]; TILE_HEIGHT] = {"
+        ),
         "{src}"
     );
     assert!(
-        src.contains("Rgb565::new(31, 0, 0), Rgb565::new(0, 63, 0),"),
+        src.contains("::core::include_bytes!(\"baked.bin\")"),
         "{src}"
     );
     assert!(src.contains("pub const TILE_WIDTH: usize = 2;"));
     assert!(src.contains("pub fn tile_texture()"));
-    let o = run(&["bake", "--texture", s(&tex), "--format", "rgb888"]);
+    assert!(!src.contains("\nuse "), "no use lines: {src}");
+    // Rgb565 little-endian: red 0xf800, green 0x07e0, blue 0x001f, white 0xffff.
+    let bin = std::fs::read(t.path("baked.bin")).unwrap();
+    assert_eq!(bin, [0x00, 0xf8, 0xe0, 0x07, 0x1f, 0x00, 0xff, 0xff]);
+    let out888 = t.path("rgb.rs");
+    let o = run(&[
+        "bake",
+        "--texture",
+        s(&tex),
+        "--format",
+        "rgb888",
+        "--out",
+        s(&out888),
+    ]);
     assert_ok(&o);
-    assert!(stdout(&o).contains("Rgb888::new(0, 0, 255), Rgb888::new(255, 255, 255),"));
+    let src = std::fs::read_to_string(&out888).unwrap();
+    assert!(src.contains("[[::fixel::pixelcolor::Rgb888; TILE_WIDTH]; TILE_HEIGHT]"));
+    let bin = std::fs::read(t.path("rgb.bin")).unwrap();
+    assert_eq!(bin, [RED, GREEN, BLUE, WHITE].concat());
+    let lum = t.path("lum.rs");
     let o = run(&[
         "bake",
         "--texture",
@@ -591,14 +610,22 @@ fn bake_texture_formats_and_mesh() {
         "gray8",
         "--name",
         "lum",
+        "--out",
+        s(&lum),
     ]);
     assert_ok(&o);
-    let src = stdout(&o);
+    let src = std::fs::read_to_string(&lum).unwrap();
     assert!(
-        src.contains("pub static LUM_TEXELS: [Gray8; 4] = ["),
+        src.contains(
+            "pub static LUM_TEXELS: [[::fixel::pixelcolor::Gray8; LUM_WIDTH]; LUM_HEIGHT]"
+        ),
         "{src}"
     );
-    assert!(src.contains("Gray8::new(255)"), "{src}");
+    // Rec. 709 luma, as `image` computes it.
+    assert_eq!(
+        std::fs::read(t.path("lum.bin")).unwrap(),
+        [54, 182, 18, 255]
+    );
     let o = run(&["bake", "--mesh", s(&mesh)]);
     assert_ok(&o);
     let src = stdout(&o);
@@ -615,29 +642,124 @@ fn bake_texture_formats_and_mesh() {
     assert!(src.contains(
         "pub static QUAD_TRIANGLES: [[u16; 3]; 2] = [\n    [0, 1, 2],\n    [0, 2, 3],\n];"
     ));
-    assert!(src.contains("pub fn quad_mesh()"));
+    assert!(src.contains(
+        "pub fn quad_mesh() -> ::core::result::Result<::fixel::Mesh<'static>, ::fixel::Error>"
+    ));
     // Bad input: message, exit 2, nothing written.
     assert_bad(&run(&["bake"]), "--texture");
-    let missing = t.path("missing.png");
     assert_bad(
-        &run(&["bake", "--texture", s(&missing), "--out", s(&out)]),
+        &run(&["bake", "--texture", s(&tex)]),
+        "--out: a texture bakes to two files",
+    );
+    assert_bad(
+        &run(&["bake", "--texture", s(&tex), "--out", s(&t.path("x.bin"))]),
+        "x.bin ends in .bin",
+    );
+    let missing = t.path("missing.png");
+    let out3 = t.path("m3.rs");
+    assert_bad(
+        &run(&["bake", "--texture", s(&missing), "--out", s(&out3)]),
         "missing.png",
     );
     let bad = t.write("bad.obj", "v 0 0 0\nf 1 1\n");
     let out2 = t.path("bad.rs");
     assert_bad(
-        &run(&["bake", "--mesh", s(&bad), "--out", s(&out2)]),
+        &run(&[
+            "bake",
+            "--mesh",
+            s(&bad),
+            "--texture",
+            s(&tex),
+            "--out",
+            s(&out2),
+        ]),
         "bad.obj:2:",
     );
-    assert!(!out2.exists());
+    assert!(!out2.exists() && !t.path("bad.bin").exists() && !out3.exists());
     assert_bad(
         &run(&["bake", "--texture", s(&tex), "--format", "rgb332"]),
         "--format",
     );
     assert_bad(
-        &run(&["bake", "--texture", s(&tex), "--name", "--"]),
+        &run(&[
+            "bake",
+            "--texture",
+            s(&tex),
+            "--out",
+            s(&out2),
+            "--name",
+            "--",
+        ]),
         "--name",
     );
+    assert_bad(
+        &run(&[
+            "bake",
+            "--texture",
+            s(&tex),
+            "--max-size",
+            "0",
+            "--out",
+            s(&out2),
+        ]),
+        "--max-size: must be at least 1",
+    );
+}
+
+#[test]
+fn bake_refuses_huge_textures_and_downscales() {
+    let t = Tmp::new("bake-big");
+    // 4096 x 1025 = 4,198,400 texels: just over the 2048 x 2048 limit.
+    let big = t.png("big.png", 4096, 1025, |x, y| {
+        [(x / 16) as u8, (y / 8) as u8, 128]
+    });
+    let out = t.path("big.rs");
+    let o = run(&["bake", "--texture", s(&big), "--out", s(&out)]);
+    assert_bad(
+        &o,
+        "big.png: texture is 4096x1025 = 4198400 texels, more than bake's limit of 4194304 (2048x2048)",
+    );
+    assert!(!out.exists() && !t.path("big.bin").exists());
+    let o = run(&[
+        "bake",
+        "--texture",
+        s(&big),
+        "--max-size",
+        "1024",
+        "--out",
+        s(&out),
+    ]);
+    assert_ok(&o);
+    let src = std::fs::read_to_string(&out).unwrap();
+    assert!(src.contains("pub const BIG_WIDTH: usize = 1024;"), "{src}");
+    assert!(src.contains("pub const BIG_HEIGHT: usize = 256;"), "{src}");
+    let bin = std::fs::read(t.path("big.bin")).unwrap();
+    assert_eq!(bin.len(), 1024 * 256 * 2);
+    // A smooth gradient stays smooth: texel (x, y) near the source's
+    // (4x, 4y) colour, red x/4 (5 bits: >> 3), blue 128 (>> 3 = 16).
+    for (x, y) in [(10usize, 10usize), (500, 100), (1000, 250)] {
+        let v = u16::from_le_bytes([bin[2 * (y * 1024 + x)], bin[2 * (y * 1024 + x) + 1]]);
+        let (r, b) = (i32::from(v >> 11), i32::from(v & 31));
+        let want_r = ((4 * x + 2) / 16) as i32 >> 3;
+        assert!(
+            (r - want_r).abs() <= 1,
+            "({x}, {y}): red {r}, want {want_r}"
+        );
+        assert_eq!(b, 16, "({x}, {y})");
+    }
+    // Smaller textures are left alone by --max-size.
+    let tile = t.tile();
+    let o = run(&[
+        "bake",
+        "--texture",
+        s(&tile),
+        "--max-size",
+        "1024",
+        "--out",
+        s(&t.path("tile.rs")),
+    ]);
+    assert_ok(&o);
+    assert_eq!(std::fs::read(t.path("tile.bin")).unwrap().len(), 8);
 }
 
 #[test]
@@ -661,6 +783,11 @@ fn bake_of_the_assets_matches_the_committed_module() {
     let committed = std::fs::read_to_string(dir.join("src/baked_example.rs")).unwrap();
     assert_eq!(
         fresh, committed,
+        "bake output changed: bake assets/ again into src/baked_example.rs"
+    );
+    assert_eq!(
+        std::fs::read(t.path("baked_example.bin")).unwrap(),
+        std::fs::read(dir.join("src/baked_example.bin")).unwrap(),
         "bake output changed: bake assets/ again into src/baked_example.rs"
     );
 }
@@ -730,4 +857,330 @@ fn demo_writes_every_picture() {
         &run(&["demo", "--out", s(&bad.join("sub"))]),
         "cannot create the directory",
     );
+}
+
+#[test]
+fn obj_quirks_are_answered() {
+    let t = Tmp::new("quirks");
+    let tex = t.tile();
+    let out = t.path("out.png");
+    // No vt: drawn, with a warning on stderr.
+    let mesh = t.write("novt.obj", "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n");
+    let o = run(&render_args(s(&mesh), s(&tex), s(&out), "32", "32"));
+    assert_ok(&o);
+    assert!(
+        stderr(&o).contains("warning: ")
+            && stderr(&o).contains("novt.obj: has no texture coordinates (vt)"),
+        "{}",
+        stderr(&o)
+    );
+    let o = run(&["bake", "--mesh", s(&mesh)]);
+    assert_ok(&o);
+    assert!(stderr(&o).contains("has no texture coordinates"));
+    // With vt: no warning.
+    let quad = t.write("quad.obj", QUAD);
+    let o = run(&render_args(s(&quad), s(&tex), s(&out), "32", "32"));
+    assert_ok(&o);
+    assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+    // v x y z w: divided by w (the quad at w = 2 is half the size).
+    let homo = t.write(
+        "w.obj",
+        "v -2 -2 0 2\nv 2 -2 0 2\nv 2 2 0 2\nv -2 2 0 2\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n\
+         f 1/1 2/2 3/3 4/4\n",
+    );
+    let o = run(&["bake", "--mesh", s(&homo)]);
+    assert_ok(&o);
+    assert!(
+        stdout(&o).contains("    [-1.0, -1.0, 0.0],\n    [1.0, -1.0, 0.0],"),
+        "{}",
+        stdout(&o)
+    );
+    let o = run(&render_args(s(&homo), s(&tex), s(&out), "64", "48"));
+    assert_ok(&o);
+    let a = read(&out);
+    let o = run(&render_args(s(&quad), s(&tex), s(&out), "64", "48"));
+    assert_ok(&o);
+    assert!(a == read(&out), "v x y z w differs from v x/w y/w z/w");
+    std::fs::remove_file(&out).unwrap();
+    // No faces, binary files, index 0: exit 2, a message, nothing written.
+    let cases: [(&str, &[u8], &str); 5] = [
+        (
+            "nofaces.obj",
+            b"v 0 0 0\nv 1 0 0\nvt 0 0\n",
+            "nofaces.obj: no faces",
+        ),
+        ("empty.obj", b"", "empty.obj: no faces"),
+        (
+            "bin.obj",
+            b"v 0 0 0\n\x00\x01\x02\xff",
+            "bin.obj: not a text OBJ file (binary data: a NUL byte at byte 8)",
+        ),
+        (
+            "stl.obj",
+            b"solid\x00\x00\x00\x00",
+            "stl.obj: not a text OBJ file",
+        ),
+        (
+            "zero.obj",
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n",
+            "zero.obj:4: vertex index 0 in face corner '0': OBJ indices start at 1",
+        ),
+    ];
+    for (name, bytes, want) in cases {
+        let p = t.path(name);
+        std::fs::write(&p, bytes).unwrap();
+        assert_bad(
+            &run(&render_args(s(&p), s(&tex), s(&out), "32", "32")),
+            want,
+        );
+        assert_bad(&run(&["bake", "--mesh", s(&p)]), want);
+        assert!(!out.exists(), "{want}");
+    }
+}
+
+/// The `wrote ...` line's triangle and pixel counts.
+fn counts(o: &Output) -> (u64, u64) {
+    let line = stdout(o);
+    let num = |word: &str| -> u64 {
+        let i = line.find(word).unwrap_or_else(|| panic!("{line}"));
+        line[..i]
+            .trim_end()
+            .rsplit([' ', '('])
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    (num(" triangles"), num(" pixels"))
+}
+
+#[test]
+fn band_statistics_are_counted_once() {
+    let t = Tmp::new("bandstats");
+    let tex = t.tile();
+    let mesh = t.write("m.obj", QUAD);
+    let out = t.path("out.png");
+    let args = render_args(s(&mesh), s(&tex), s(&out), "64", "48");
+    let o = run(&args);
+    assert_ok(&o);
+    let full = counts(&o);
+    assert_eq!(full.0, 2, "{}", stdout(&o));
+    assert!(full.1 > 300, "{}", stdout(&o));
+    for band in ["1", "7", "16"] {
+        let mut a = args.clone();
+        a.extend_from_slice(&["--band", band]);
+        let o = run(&a);
+        assert_ok(&o);
+        assert_eq!(counts(&o), full, "--band {band}: {}", stdout(&o));
+    }
+}
+
+#[test]
+fn degenerate_cameras_name_the_real_cause() {
+    let t = Tmp::new("camera");
+    let tex = t.tile();
+    let mesh = t.write("m.obj", QUAD);
+    let out = t.path("out.png");
+    let base = render_args(s(&mesh), s(&tex), s(&out), "32", "32");
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["--eye", "0,0,2e19"],
+            "--eye/--target: eye and target are 2e19 apart: too far",
+        ),
+        (&["--eye", "1e-20,0,0", "--target", "0,0,0"], "too close"),
+        (&["--eye", "0,0,0"], "--eye/--target: eye equals target"),
+        (
+            &["--eye", "5,5,5", "--target", "5,5,5"],
+            "eye equals target",
+        ),
+        (&["--up", "0,0,0"], "--up: is the zero vector"),
+        (
+            &["--up", "0,0,-4"],
+            "--up: is parallel to the view direction",
+        ),
+    ];
+    for (extra, want) in cases {
+        let mut args = base.clone();
+        args.extend_from_slice(extra);
+        let o = run(&args);
+        assert_bad(&o, want);
+        if !want.contains("equals") {
+            assert!(!stderr(&o).contains("equals"), "{extra:?}: {}", stderr(&o));
+        }
+        assert!(!out.exists());
+    }
+    // Far but fine.
+    let mut args = base.clone();
+    args.extend_from_slice(&["--eye", "0,0,1e18", "--far", "2e18"]);
+    assert_ok(&run(&args));
+}
+
+#[test]
+fn failed_runs_leave_no_temporary_files() {
+    let t = Tmp::new("tmpfiles");
+    let tex = t.tile();
+    let mesh = t.write("m.obj", QUAD);
+    // The Rust file's path is a directory: refused after the .bin was staged.
+    std::fs::create_dir(t.path("tex.rs")).unwrap();
+    let o = run(&[
+        "bake",
+        "--texture",
+        s(&tex),
+        "--mesh",
+        s(&mesh),
+        "--out",
+        s(&t.path("tex.rs")),
+    ]);
+    assert_bad(&o, "tex.rs: is a directory");
+    // The .bin path is a directory.
+    std::fs::create_dir(t.path("b.bin")).unwrap();
+    let o = run(&["bake", "--texture", s(&tex), "--out", s(&t.path("b.rs"))]);
+    assert_bad(&o, "b.bin: is a directory");
+    // The PNG's path is a directory.
+    std::fs::create_dir(t.path("o.png")).unwrap();
+    let o = run(&render_args(
+        s(&mesh),
+        s(&tex),
+        s(&t.path("o.png")),
+        "32",
+        "32",
+    ));
+    assert_bad(&o, "o.png: is a directory");
+    // A demo directory that is a file.
+    let o = run(&["demo", "--out", s(&t.path("m.obj"))]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(t.files(), ["b.bin", "m.obj", "o.png", "tex.rs", "tile.png"]);
+    for d in ["b.bin", "o.png", "tex.rs"] {
+        assert_eq!(std::fs::read_dir(t.path(d)).unwrap().count(), 0, "{d}");
+    }
+}
+
+#[cfg(unix)]
+#[test]
+fn out_through_a_symlink_writes_its_target() {
+    use std::os::unix::fs::symlink;
+    let t = Tmp::new("symlink");
+    let tex = t.tile();
+    let mesh = t.write("m.obj", QUAD);
+    std::fs::create_dir(t.path("real")).unwrap();
+    let real = t.path("real/picture.png");
+    std::fs::write(&real, "old").unwrap();
+    let link = t.path("link.png");
+    symlink(&real, &link).unwrap();
+    let o = run(&render_args(s(&mesh), s(&tex), s(&link), "32", "32"));
+    assert_ok(&o);
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert_eq!(std::fs::read_link(&link).unwrap(), real);
+    assert_eq!(read(&real).dimensions(), (32, 32));
+    // bake through a link: the .rs target written; its .bin beside the link.
+    let rs = t.path("real/tex.rs");
+    std::fs::write(&rs, "old").unwrap();
+    symlink(&rs, t.path("tex.rs")).unwrap();
+    let o = run(&["bake", "--mesh", s(&mesh), "--out", s(&t.path("tex.rs"))]);
+    assert_ok(&o);
+    assert!(
+        std::fs::read_to_string(&rs)
+            .unwrap()
+            .contains("pub static M_POSITIONS")
+    );
+    assert!(
+        std::fs::symlink_metadata(t.path("tex.rs"))
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    // A dangling link is refused and left alone.
+    let dangling = t.path("dangling.png");
+    symlink(t.path("nowhere/x.png"), &dangling).unwrap();
+    let o = run(&render_args(s(&mesh), s(&tex), s(&dangling), "32", "32"));
+    assert_bad(
+        &o,
+        "dangling.png: is a symbolic link to a file that cannot be reached",
+    );
+    assert!(
+        std::fs::symlink_metadata(&dangling)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert!(!t.path("nowhere").exists());
+    let mut names = t.files();
+    names.retain(|n| n.starts_with('.'));
+    assert!(names.is_empty(), "{names:?}");
+    assert_eq!(
+        std::fs::read_dir(t.path("real")).unwrap().count(),
+        2,
+        "no temporary files left beside the targets"
+    );
+}
+
+#[test]
+fn control_characters_in_messages_are_escaped() {
+    let t = Tmp::new("escape");
+    let tex = t.tile();
+    let out = t.path("out.png");
+    let mesh = t.write("m.obj", "v 0 0 0\x1b[31m\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    let o = run(&render_args(s(&mesh), s(&tex), s(&out), "32", "32"));
+    assert_bad(&o, "m.obj:1: bad number '0\\u{1b}[31m'");
+    let mesh = t.write("n.obj", "v 0 0 0\nvt 0 0\x07\n");
+    let o = run(&render_args(s(&mesh), s(&tex), s(&out), "32", "32"));
+    assert_bad(&o, "n.obj:2: bad number '0\\u{7}'");
+    // A file name with a newline and an escape character.
+    let odd = t.path("a\nb\x1b.obj");
+    let o = run(&render_args(s(&odd), s(&tex), s(&out), "32", "32"));
+    assert_bad(&o, "a\\nb\\u{1b}.obj: cannot read");
+    let err = &o.stderr;
+    assert_eq!(err.iter().filter(|&&b| b == b'\n').count(), 1, "one line");
+    assert!(!err.contains(&0x1b), "no raw escape character");
+}
+
+/// Writes a `w x h` 8-bit RGB PNG row by row (no image held in memory).
+fn stream_png(path: &Path, w: u32, h: u32, row: impl Fn(u32, &mut [u8])) {
+    let file = std::io::BufWriter::new(std::fs::File::create(path).unwrap());
+    let mut enc = png::Encoder::new(file, w, h);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::Fast);
+    let mut writer = enc.write_header().unwrap();
+    let mut stream = writer.stream_writer().unwrap();
+    let mut buf = vec![0u8; w as usize * 3];
+    for y in 0..h {
+        row(y, &mut buf);
+        std::io::Write::write_all(&mut stream, &buf).unwrap();
+    }
+    stream.finish().unwrap();
+}
+
+#[test]
+fn textures_up_to_the_documented_maximum_decode() {
+    // 16384 x 11000 RGB: 540 MB decoded, past `image`'s default 512 MiB
+    // limit but inside fixel's 16384 x 16384.
+    let t = Tmp::new("hugetex");
+    let (w, h) = (16384u32, 11000u32);
+    let tex = t.path("huge.png");
+    stream_png(&tex, w, h, |y, row| {
+        for (x, px) in row.chunks_exact_mut(3).enumerate() {
+            let left = (x as u32) < w / 2;
+            px.copy_from_slice(if y < h / 2 {
+                if left { &RED } else { &GREEN }
+            } else if left {
+                &BLUE
+            } else {
+                &WHITE
+            });
+        }
+    });
+    let mesh = t.write("m.obj", QUAD);
+    let out = t.path("out.png");
+    let mut args = render_args(s(&mesh), s(&tex), s(&out), "64", "48");
+    args.extend_from_slice(&["--format", "rgb565"]);
+    let o = run(&args);
+    assert_ok(&o);
+    let img = read(&out);
+    assert_eq!(quadrants(&img), [RED, GREEN, BLUE, WHITE, BLACK]);
 }
