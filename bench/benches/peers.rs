@@ -1,12 +1,12 @@
 //! Criterion benchmarks of the peers on sphere_floor (embedded-3dgfx 0.7,
 //! euc 0.5) beside fixel's nearest modes: one frame per iteration (the
 //! peers' clear is included here, unlike in the report).
-//! `cargo bench -p fixel-host-tests --bench peers`.
+//! `cargo bench -p fixel-bench --bench peers`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fixel::Interp;
-use fixel_host_tests::perf::peers::{Euc, Gfx};
-use fixel_host_tests::perf::{Filter, Format, Mode, Runner, SceneId};
+use fixel_bench::perf::peers::{Euc, Gfx};
+use fixel_bench::perf::{Filter, Format, Mode, Runner, SceneId};
 use std::time::Duration;
 
 fn peers(c: &mut Criterion) {

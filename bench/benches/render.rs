@@ -1,9 +1,9 @@
 //! Criterion benchmarks of every mode of the benchmark scenes:
 //! scene x filter x interpolation x format, one frame (clear + draw) per
-//! iteration. `cargo bench -p fixel-host-tests --bench render`.
+//! iteration. `cargo bench -p fixel-bench --bench render`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use fixel_host_tests::perf::{Runner, all_modes};
+use fixel_bench::perf::{Runner, all_modes};
 use std::time::Duration;
 
 fn modes(c: &mut Criterion) {

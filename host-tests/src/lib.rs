@@ -4,5 +4,4 @@
 pub mod accuracy;
 pub mod core;
 pub mod metrics;
-pub mod perf;
 pub mod reference;

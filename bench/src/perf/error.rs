@@ -1,7 +1,7 @@
 //! Error of each benchmark mode against the `f64` reference drawn exactly
 //! perspective-correct with the same filter (the ideal image, so a span
 //! mode's error includes its interpolation error): colour statistics and
-//! uv error from [`metrics::compare`](crate::metrics::compare), and the
+//! uv error from [`metrics::compare`](fixel_host_tests::metrics::compare), and the
 //! measured uv error against exact perspective beside the accuracy
 //! contract's per-pixel bound, computed by the same code the contract tests
 //! assert with ([`accuracy::pixel_info`] and [`accuracy::uv_stats`], per
@@ -11,16 +11,16 @@
 //! texel and the 1/256 px snap's uv change.
 
 use super::{DrawData, Filter, H, Mode, PerfScene, Runner, SceneId, W};
-use crate::accuracy::{self, PixelInfo, UvStats};
-use crate::core::Geometry;
-use crate::metrics::{Candidate, Comparison, Tolerances, compare};
-use crate::reference::clip::NATTR;
-use crate::reference::{
-    self, Cull, DrawCall, M4, RefImage, RefMaterial, RefScene, RefTexture, RefVertex, TriId, Wrap,
-};
 use embedded_graphics_core::pixelcolor::{PixelColor, Rgb888};
 use fixel::material::{Bilinear, Hermite, Nearest, Textured};
 use fixel::{Corner, Framebuffer, Interp, Shader};
+use fixel_host_tests::accuracy::{self, PixelInfo, UvStats};
+use fixel_host_tests::core::Geometry;
+use fixel_host_tests::metrics::{Candidate, Comparison, Tolerances, compare};
+use fixel_host_tests::reference::clip::NATTR;
+use fixel_host_tests::reference::{
+    self, Cull, DrawCall, M4, RefImage, RefMaterial, RefScene, RefTexture, RefVertex, TriId, Wrap,
+};
 use fixel_scenes::sphere_floor::{TEX, TEXTURE};
 use image::RgbImage;
 use std::collections::HashMap;
@@ -75,7 +75,7 @@ pub fn reference_frame(scene: &PerfScene, filter: Filter) -> RefImage {
 
 /// The span length of a mode (`None` per pixel, `u32::MAX` affine: the whole row).
 pub fn span_len(i: Interp) -> Option<u32> {
-    crate::core::span_len(i)
+    fixel_host_tests::core::span_len(i)
 }
 
 /// One draw call of a benchmark scene as the accuracy code's [`Geometry`]
@@ -325,7 +325,7 @@ impl ErrorCtx {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::accuracy::{Case, Scene, geometry, ref_material, run};
+    use fixel_host_tests::accuracy::{Case, Scene, geometry, ref_material, run};
 
     /// The report's uv figures equal the accuracy contract's on the
     /// contract's cube (nearest, span16), drawn as one call and split in two.

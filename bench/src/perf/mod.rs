@@ -3,8 +3,8 @@
 //! perspective quad), every mode (filter x interpolation x format) drawn by
 //! the core, frame timing, the error of each mode against the float
 //! reference ([`error`]) and the peers on the same scene ([`peers`]).
-//! Used by the criterion benchmarks (`cargo bench -p fixel-host-tests`)
-//! and the report (`cargo run --release -p fixel-host-tests --bin report`).
+//! Used by the criterion benchmarks (`cargo bench -p fixel-bench`)
+//! and the report (`cargo run --release -p fixel-bench --bin report`).
 
 pub mod error;
 pub mod peers;
