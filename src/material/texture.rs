@@ -21,7 +21,8 @@
 //! const CHECKER: [Rgb565; 4] = [Rgb565::BLACK, Rgb565::WHITE, Rgb565::WHITE, Rgb565::BLACK];
 //! let tex = Texture::new(&CHECKER, 2, 2).unwrap();
 //! let sampler = Sampler::new(tex).wrap(Wrap::Repeat, Wrap::Clamp);
-//! let shader: Textured<'_, Rgb565, Bilinear, Rgb888> = Textured::new(sampler);
+//! let shader = Textured::bilinear(sampler); // output colour inferred where it is drawn
+//! # let _: &Textured<'_, Rgb565, Bilinear, Rgb888> = &shader;
 //! // Half way between the texel centres of a row: the mean of black and white.
 //! assert_eq!(sampler.sample::<Bilinear>([0.5, 0.25]), Rgb888::new(128, 128, 128));
 //! ```
@@ -537,15 +538,21 @@ pub(crate) fn rgb888(c: [u32; 3]) -> Rgb888 {
 /// A filtered texture at the interpolated uv, in any output colour `O`.
 /// Varyings: `[s', t']` in [`TexelCoord`].
 ///
+/// Made with [`Textured::nearest`], [`Textured::bilinear`] or
+/// [`Textured::hermite`], which fix the filter and leave the output colour
+/// to be inferred from where the shader is used: drawn into a
+/// `Framebuffer<Rgb565>`, it writes Rgb565, with no type to spell out.
+///
 /// ```
-/// use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
-/// use fixel::material::{Hermite, Texture, Textured};
+/// use fixel::pixelcolor::{Rgb565, RgbColor};
+/// use fixel::material::{Texture, Textured};
 /// use fixel::{Corner, Shader};
 /// const T: [Rgb565; 1] = [Rgb565::CYAN];
-/// let shader = Textured::<_, Hermite, Rgb565>::new(Texture::new(&T, 1, 1).unwrap().into());
+/// let shader = Textured::hermite(Texture::new(&T, 1, 1).unwrap().into());
 /// let c = Corner { position: [0.0; 3], uv: [0.3, 0.7], color: [255; 3] };
 /// let v = shader.triangle(&[c; 3]);
-/// assert_eq!(shader.shade(&v[0]), Rgb565::CYAN);
+/// let out: Rgb565 = shader.shade(&v[0]);
+/// assert_eq!(out, Rgb565::CYAN);
 /// ```
 #[derive(Debug, Clone, Copy)]
 pub struct Textured<'a, C, F = Bilinear, O = Rgb888> {
@@ -554,12 +561,73 @@ pub struct Textured<'a, C, F = Bilinear, O = Rgb888> {
 }
 
 impl<'a, C: Texel, F: Filter, O> Textured<'a, C, F, O> {
-    /// The shader.
+    /// The shader with filter `F` and output colour `O` (as the type says;
+    /// see [`Textured::bilinear`] and its siblings to have them inferred).
     pub fn new(sampler: Sampler<'a, C>) -> Self {
         Textured {
             sampler,
             _m: PhantomData,
         }
+    }
+}
+
+impl<'a, C: Texel, O> Textured<'a, C, Nearest, O> {
+    /// The shader with the [`Nearest`] filter; the output colour `O` is
+    /// inferred from where the shader is used (the framebuffer it draws
+    /// into). For the texel itself with no conversion, [`Unfiltered`] is
+    /// faster.
+    ///
+    /// ```
+    /// use fixel::pixelcolor::{Gray8, GrayColor, Rgb888};
+    /// use fixel::material::{Texture, Textured};
+    /// use fixel::{Corner, Shader};
+    /// const T: [Rgb888; 2] = [Rgb888::new(0, 0, 0), Rgb888::new(200, 200, 200)];
+    /// let shader = Textured::nearest(Texture::new(&T, 2, 1).unwrap().into());
+    /// let c = Corner { position: [0.0; 3], uv: [0.75, 0.0], color: [255; 3] };
+    /// let out: Gray8 = shader.shade(&shader.triangle(&[c; 3])[0]);
+    /// assert_eq!(out.luma(), 200);
+    /// ```
+    pub fn nearest(sampler: Sampler<'a, C>) -> Self {
+        Textured::new(sampler)
+    }
+}
+
+impl<'a, C: Texel, O> Textured<'a, C, Bilinear, O> {
+    /// The shader with the [`Bilinear`] filter; the output colour `O` is
+    /// inferred from where the shader is used (the framebuffer it draws
+    /// into).
+    ///
+    /// ```
+    /// use fixel::pixelcolor::{Rgb565, RgbColor};
+    /// use fixel::material::{Texture, Textured};
+    /// use fixel::{Camera, DrawOptions, Framebuffer, MeshBuf, draw};
+    ///
+    /// # fn main() -> Result<(), fixel::Error> {
+    /// static TEXELS: [Rgb565; 4] = [Rgb565::RED, Rgb565::GREEN, Rgb565::BLUE, Rgb565::WHITE];
+    /// let shader = Textured::bilinear(Texture::new(&TEXELS, 2, 2)?.into());
+    /// let cube = MeshBuf::<24, 12>::cube()?;
+    /// let camera = Camera::look_at_perspective(
+    ///     [2.0, 2.0, 4.0], [0.0; 3], [0.0, 1.0, 0.0], 60.0, 1.0, 0.5, 50.0,
+    /// )?;
+    /// let mut pixels = [Rgb565::BLACK; 64 * 64];
+    /// let mut fb = Framebuffer::new(&mut pixels, 64, 64, 64)?;
+    /// // The shader writes Rgb565 because `fb` holds Rgb565.
+    /// let stats = draw(&mut fb, &cube.mesh()?, &camera.view_projection(), &shader, &DrawOptions::default());
+    /// assert!(stats.pixels > 500);
+    /// # Ok(())
+    /// # }
+    /// ```
+    pub fn bilinear(sampler: Sampler<'a, C>) -> Self {
+        Textured::new(sampler)
+    }
+}
+
+impl<'a, C: Texel, O> Textured<'a, C, Hermite, O> {
+    /// The shader with the [`Hermite`] filter; the output colour `O` is
+    /// inferred from where the shader is used (the framebuffer it draws
+    /// into). See [`Textured`] for an example.
+    pub fn hermite(sampler: Sampler<'a, C>) -> Self {
+        Textured::new(sampler)
     }
 }
 
