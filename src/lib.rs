@@ -23,7 +23,7 @@
 //! ```
 //!
 //! ```
-//! use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
+//! use fixel::pixelcolor::{Rgb565, RgbColor};
 //! use fixel::material::{Texture, Unfiltered};
 //! use fixel::{Camera, Cull, DrawOptions, Framebuffer, Interp, Mat4, MeshBuf, draw};
 //!

@@ -553,7 +553,7 @@ fn markdown(
     let _ = writeln!(
         s,
         "Scenes, all 320 x 240 with a u16 depth buffer, back faces culled, the 128 x 128 Rgb565 texture of sphere_floor (repeat): \
-         `sphere_floor` (shared/bench/sphere_floor.md, to the bit), `cube` (a rotated cube, the texture once per face), \
+         `sphere_floor` (docs/sphere_floor.md, to the bit), `cube` (a rotated cube, the texture once per face), \
          `quad` (a ground quad seen from 2 above, 45 degrees down, filling the screen; uv = (x, z) / 2).\n"
     );
     let _ = writeln!(s, "![speed against error](speed-vs-error.png)\n");

@@ -1,5 +1,5 @@
 //! Speed against error (issue 7): the benchmark scenes (`sphere_floor` of
-//! `shared/bench/sphere_floor.md`, a textured cube, a full-screen
+//! `docs/sphere_floor.md`, a textured cube, a full-screen
 //! perspective quad), every mode (filter x interpolation x format) drawn by
 //! the core, frame timing, the error of each mode against the float
 //! reference ([`error`]) and the peers on the same scene ([`peers`]).
