@@ -9,7 +9,9 @@
 //!   mesh with OpenGL's semantics, driven by the same flags as other
 //!   renderers for comparisons.
 //! * `bake --texture T.png | --mesh M.obj [--out FILE.rs]`: Rust source of
-//!   `static` tables for firmware (no parsing at run time).
+//!   `static` tables for firmware (no parsing at run time); a texture's
+//!   texels go to `FILE.bin` beside it (so `--out` is needed), brought in
+//!   with `include_bytes!`.
 //! * `crc [SCENE]`: the CRC lines of the built-in scenes, as the firmware
 //!   prints them.
 //!
@@ -18,7 +20,7 @@
 
 mod bake;
 /// Made by `fixel-sim bake --mesh assets/quad.obj --texture assets/tile.png
-/// --name example`; compiled in tests to show that baked output builds and
+/// --name example --out src/baked_example.rs` (with `baked_example.bin`); compiled in tests to show that baked output builds and
 /// draws (and compared with a fresh bake by the integration tests).
 #[cfg(test)]
 #[rustfmt::skip]

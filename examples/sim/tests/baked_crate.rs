@@ -111,6 +111,11 @@ pub fn check() -> bool {\n\
         && assets::second_texture().is_ok()\n\
         && assets::second_mesh().is_ok()\n\
         && assets::SECOND_TEXELS[0][0] == fixel::pixelcolor::Gray8::new(54)\n\
+        // tile.png: red, green on top; blue, white below (little-endian .bin).\n\
+        && assets::FIRST_TEXELS[0][0] == fixel::pixelcolor::Rgb565::new(31, 0, 0)\n\
+        && assets::FIRST_TEXELS[0][3] == fixel::pixelcolor::Rgb565::new(0, 63, 0)\n\
+        && assets::FIRST_TEXELS[3][0] == fixel::pixelcolor::Rgb565::new(0, 0, 31)\n\
+        && assets::FIRST_TEXELS[3][3] == fixel::pixelcolor::Rgb565::new(31, 63, 31)\n\
 }\n\
 \n\
 #[test]\n\
