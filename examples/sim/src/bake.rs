@@ -140,7 +140,7 @@ pub fn run(a: &BakeArgs) -> Result<()> {
     }
 }
 
-/// `FILE.bin` beside `FILE.rs`.
+/// `FILE.bin` beside `FILE.rs` (beside the file a link `FILE.rs` points to).
 fn bin_path(out: &Path) -> Result<PathBuf> {
     if out.extension().is_some_and(|e| e == "bin") {
         return Err(CliError::flag(
@@ -151,7 +151,9 @@ fn bin_path(out: &Path) -> Result<PathBuf> {
             ),
         ));
     }
-    let bin = out.with_extension("bin");
+    // Beside the file really written (the target of a symbolic link), where
+    // its include_bytes! looks.
+    let bin = files::resolve_output(out)?.with_extension("bin");
     if bin.file_name().and_then(|n| n.to_str()).is_none() {
         return Err(CliError::file(
             out,

@@ -217,7 +217,7 @@ impl Drop for Staged {
 
 /// Where writing `path` must go: `path` itself, or for a symbolic link the
 /// file it points to. Refuses directories and dangling links.
-fn resolve_output(path: &Path) -> Result<PathBuf> {
+pub fn resolve_output(path: &Path) -> Result<PathBuf> {
     let meta = std::fs::symlink_metadata(path);
     let dest = match meta {
         Ok(m) if m.file_type().is_symlink() => std::fs::canonicalize(path).map_err(|e| {

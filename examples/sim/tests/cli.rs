@@ -1077,17 +1077,26 @@ fn out_through_a_symlink_writes_its_target() {
     );
     assert_eq!(std::fs::read_link(&link).unwrap(), real);
     assert_eq!(read(&real).dimensions(), (32, 32));
-    // bake through a link: the .rs target written; its .bin beside the link.
-    let rs = t.path("real/tex.rs");
+    // bake through a link: the link's target written, its .bin beside the
+    // target (where the target's include_bytes! looks), the link kept.
+    let rs = t.path("real/assets.rs");
     std::fs::write(&rs, "old").unwrap();
     symlink(&rs, t.path("tex.rs")).unwrap();
-    let o = run(&["bake", "--mesh", s(&mesh), "--out", s(&t.path("tex.rs"))]);
+    let o = run(&[
+        "bake",
+        "--mesh",
+        s(&mesh),
+        "--texture",
+        s(&tex),
+        "--out",
+        s(&t.path("tex.rs")),
+    ]);
     assert_ok(&o);
-    assert!(
-        std::fs::read_to_string(&rs)
-            .unwrap()
-            .contains("pub static M_POSITIONS")
-    );
+    let src = std::fs::read_to_string(&rs).unwrap();
+    assert!(src.contains("pub static M_POSITIONS"), "{src}");
+    assert!(src.contains("include_bytes!(\"assets.bin\")"), "{src}");
+    assert_eq!(std::fs::read(t.path("real/assets.bin")).unwrap().len(), 8);
+    assert!(!t.path("tex.bin").exists());
     assert!(
         std::fs::symlink_metadata(t.path("tex.rs"))
             .unwrap()
@@ -1114,7 +1123,7 @@ fn out_through_a_symlink_writes_its_target() {
     assert!(names.is_empty(), "{names:?}");
     assert_eq!(
         std::fs::read_dir(t.path("real")).unwrap().count(),
-        2,
+        3,
         "no temporary files left beside the targets"
     );
 }
