@@ -546,8 +546,8 @@ fn markdown(
          (`accuracy::pixel_info` and `accuracy::uv_stats`, per draw call, via `perf::error::uv_info`): err is the largest uv error against exact perspective \
          over pixels away from edges and depth ties; bound is, in span modes, the largest analytic bound `d (sqrt r - 1) / (sqrt r + 1)` of an affine span, \
          d the span's texel extent (larger axis) and r >= 1 the ratio of h (clip w) at its two knots, taken per pixel on the span of conventions §4 that holds it \
-         (the largest over the row ends possible with edges moved 2^-8 px), and 0 per pixel; excess is the largest (error - bound - allowance) per pixel, \
-         the allowance being 2^-8 texel plus the uv change of the 1/256 px vertex snap at the pixel and its knots: **excess <= 0 means the contract holds**. \
+         (the largest over the row ends possible with edges moved 2^-8 px), and 0 per pixel; excess is the largest (error - bound - 2^-8 texel) per pixel \
+         (attributes are interpolated over the unsnapped vertex positions, so the 1/256 px snap adds nothing): **excess <= 0 means the contract holds**. \
          Affine mode has no bound (its row ends are affine, not exact): only its error is given.\n"
     );
     let _ = writeln!(
@@ -726,10 +726,9 @@ fn markdown(
     }
     let _ = writeln!(
         s,
-        "The span modes' uv excess is at most a few thousandths of a texel over the contract's allowance or below it (see the column); \
-         the earlier span defects (2-pixel last segments stepped by 1/n, truncated steps) are fixed in the core and the accuracy tests pass. \
-         The large uv max of sphere_floor in every mode, per pixel included, is at the floor's horizon, where cells are a fraction of a pixel tall \
-         and the 1/256 px vertex snap alone moves uv by that much (the allowance above; docs/accuracy.md line 2).\n"
+        "The uv excess is at or below 0 in every mode with a bound (see the column): uv is within 2^-8 texel of exact perspective per pixel, \
+         and within the span bound plus 2^-8 texel in span modes, the floor's horizon included (attributes come from the unsnapped vertex positions). \
+         Nearest's PSNR is limited by texel flips where the exact sample point lies within the varyings' 2^-12 texel quantum of a texel boundary.\n"
     );
     for scene in SceneId::ALL {
         let _ = writeln!(s, "### {}\n", scene.name());

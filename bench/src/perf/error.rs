@@ -7,8 +7,7 @@
 //! assert with ([`accuracy::pixel_info`] and [`accuracy::uv_stats`], per
 //! draw call): in span modes `d (sqrt(r) - 1) / (sqrt(r) + 1)` of the span
 //! each pixel lies in (`d` the span's larger texel extent, `r >= 1` the
-//! ratio of `h` at its ends; conventions §4), plus the allowance of 2^-8
-//! texel and the 1/256 px snap's uv change.
+//! ratio of `h` at its ends; conventions §4), plus 2^-8 texel.
 
 use super::{DrawData, Filter, H, Mode, PerfScene, Runner, SceneId, W};
 use embedded_graphics_core::pixelcolor::{PixelColor, Rgb888};
@@ -94,7 +93,7 @@ pub fn draw_geometry(d: &DrawData) -> Geometry {
 /// Per pixel of `exact` (the draws drawn exactly perspective-correct, in
 /// order, as one frame), what the accuracy contract knows about it
 /// ([`accuracy::pixel_info`], the code `tests/accuracy_contract.rs` asserts
-/// with): the texel gradient, the 1/256 px snap's uv change and, for spans
+/// with): the texel gradient and, for spans
 /// of `n` pixels (`Some(u32::MAX)`: one span per row), the bound
 /// `d (sqrt(r) - 1) / (sqrt(r) + 1)` of the pixel's span on the triangle
 /// that wins it. `pixel_info` reads one draw call, so each draw is measured
@@ -204,8 +203,7 @@ pub struct ModeError {
     pub comparison: Comparison,
     /// uv against exact perspective, by [`accuracy::uv_stats`] on the
     /// per-pixel figures of [`uv_info`]: in span modes beside the span bound
-    /// (`max_excess` is the largest error - bound - allowance, the
-    /// allowance 2^-8 texel plus the snap's uv change; <= 0 meets line 3 of
+    /// (`max_excess` is the largest error - bound - 2^-8 texel; <= 0 meets line 3 of
     /// docs/accuracy.md), per pixel beside bound 0 (line 2); in affine mode
     /// only the error means something (no bound: the core's affine row ends
     /// are not exact).
@@ -359,7 +357,7 @@ mod tests {
         let info2 = uv_info(&[a, b], Some(16), &two, size, wrap);
         let got2 = accuracy::uv_stats(&two, &o.candidate, &info2, size, wrap);
         println!(
-            "cube nearest span16: measured max {:.5} texel, largest span bound {:.5}, max over bound + allowance {:+.5} (contract {:.5} / {:.5} / {:+.5})",
+            "cube nearest span16: measured max {:.5} texel, largest span bound {:.5}, max over bound + 2^-8 {:+.5} (contract {:.5} / {:.5} / {:+.5})",
             got2.max_err,
             got2.max_bound,
             got2.max_excess,

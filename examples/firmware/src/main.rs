@@ -149,7 +149,7 @@ fn main() -> ! {
     loop {}
 }
 
-/// Start of a region for `shared/tools/qemu-prof` (one region per scene's
+/// Start of a region for an instruction profiler (QEMU TCG plugin; one region per scene's
 /// full-frame draw, numbered in the order of `SCENES`).
 #[unsafe(no_mangle)]
 #[inline(never)]

@@ -1,4 +1,4 @@
-//! `sphere_floor`, the standard benchmark scene of `shared/bench/sphere_floor.md`,
+//! `sphere_floor`, the standard benchmark scene of `docs/sphere_floor.md`,
 //! to the bit: a textured UV sphere over a checker floor receding to the horizon,
 //! 320 x 240 Rgb565 with a `u16` depth buffer.
 
