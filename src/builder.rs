@@ -45,23 +45,27 @@ impl<const V: usize, const T: usize> MeshBuf<V, T> {
         Mesh::new(&self.positions, &self.triangles)?.with_uvs(&self.uvs)
     }
 
+    /// Room for `vertices` more vertices and `triangles` more triangles
+    /// (counts saturate: a product that does not fit `usize` is too many).
     fn reserve(&self, vertices: usize, triangles: usize) -> Result<(), Error> {
-        if self.positions.len() + vertices > V {
+        let nv = self.positions.len().saturating_add(vertices);
+        let nt = self.triangles.len().saturating_add(triangles);
+        if nv > V {
             return Err(Error::Capacity {
                 what: "vertex table",
-                needed: self.positions.len() + vertices,
+                needed: nv,
                 capacity: V,
             });
         }
-        if self.triangles.len() + triangles > T {
+        if nt > T {
             return Err(Error::Capacity {
                 what: "index table",
-                needed: self.triangles.len() + triangles,
+                needed: nt,
                 capacity: T,
             });
         }
-        if self.positions.len() + vertices > 1 << 16 {
-            return Err(Error::TooManyVertices(self.positions.len() + vertices));
+        if nv > 1 << 16 {
+            return Err(Error::TooManyVertices(nv));
         }
         Ok(())
     }
@@ -124,7 +128,11 @@ impl<const V: usize, const T: usize> MeshBuf<V, T> {
             ));
         }
         let (cx, cz) = (usize::from(nx), usize::from(nz));
-        self.reserve((cx + 1) * (cz + 1), 2 * cx * cz)?;
+        // (65536 x 65536 vertices overflow a 32-bit usize: saturate.)
+        self.reserve(
+            (cx + 1).saturating_mul(cz + 1),
+            cx.saturating_mul(cz).saturating_mul(2),
+        )?;
         let base = self.positions.len() as u16;
         for j in 0..=nz {
             for i in 0..=nx {
@@ -176,7 +184,10 @@ impl<const V: usize, const T: usize> MeshBuf<V, T> {
             ));
         }
         let (su, sv) = (usize::from(seg_u), usize::from(seg_v));
-        self.reserve((su + 1) * (sv + 1), 2 * su * sv)?;
+        self.reserve(
+            (su + 1).saturating_mul(sv + 1),
+            su.saturating_mul(sv).saturating_mul(2),
+        )?;
         let base = self.positions.len() as u16;
         let pi = core::f32::consts::PI;
         for j in 0..=seg_v {

@@ -82,7 +82,15 @@ impl<'a, C: PixelColor> Framebuffer<'a, C> {
                 height: screen_height,
             });
         }
-        let needed = (rows - 1) * stride + width;
+        // Checked: a huge stride must be an error, not a wrapped length
+        // that lets two rows share pixels.
+        let needed = (rows - 1)
+            .checked_mul(stride)
+            .and_then(|n| n.checked_add(width))
+            .ok_or(Error::SliceTooShort {
+                len: pixels.len(),
+                needed: usize::MAX,
+            })?;
         if pixels.len() < needed {
             return Err(Error::SliceTooShort {
                 len: pixels.len(),
@@ -103,7 +111,7 @@ impl<'a, C: PixelColor> Framebuffer<'a, C> {
     /// Adds a depth buffer of `width x rows` (stride `width`); draws then
     /// test less-than against it.
     pub fn with_depth(mut self, depth: &'a mut [u16]) -> Result<Self, Error> {
-        let needed = self.width * self.rows;
+        let needed = self.depth_len();
         if depth.len() < needed {
             return Err(Error::SliceTooShort {
                 len: depth.len(),
@@ -135,7 +143,15 @@ impl<'a, C: PixelColor> Framebuffer<'a, C> {
         self.depth.is_some()
     }
 
-    /// Fills the band's pixels with `color` and its depth (if any) with [`DEPTH_FAR`].
+    /// Elements of the depth buffer in use: `width * rows` (both at most
+    /// [`MAX_SCREEN`], so at most 2^24; saturating all the same).
+    fn depth_len(&self) -> usize {
+        self.width.saturating_mul(self.rows)
+    }
+
+    /// Fills the band's pixels with `color` and its depth (if any) with
+    /// [`DEPTH_FAR`]; only the band's rectangle is written (a longer depth
+    /// slice keeps its elements past `width * rows`).
     pub fn clear(&mut self, color: C) {
         for y in 0..self.rows {
             if let Some(row) = self
@@ -145,7 +161,8 @@ impl<'a, C: PixelColor> Framebuffer<'a, C> {
                 row.fill(color);
             }
         }
-        if let Some(d) = self.depth.as_deref_mut() {
+        let n = self.depth_len();
+        if let Some(d) = self.depth.as_deref_mut().and_then(|d| d.get_mut(..n)) {
             d.fill(DEPTH_FAR);
         }
     }

@@ -108,7 +108,15 @@ pub(crate) fn check_size(dims: &[usize], max: usize, len: usize) -> Result<usize
     if dims.iter().any(|&d| d > max) {
         return Err(Error::TooLarge { max });
     }
-    let needed = dims.iter().product();
+    // Checked: 4096^3 texels do not fit a 32-bit usize, and a wrapped
+    // product would accept a slice far too short.
+    let needed = dims
+        .iter()
+        .try_fold(1usize, |n, &d| n.checked_mul(d))
+        .ok_or(Error::SliceTooShort {
+            len,
+            needed: usize::MAX,
+        })?;
     if len < needed {
         return Err(Error::SliceTooShort { len, needed });
     }
