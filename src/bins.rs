@@ -9,6 +9,7 @@
 
 use crate::render::{DrawOptions, Stats, draw_triangles};
 use crate::setup::{Cull, bounds};
+use crate::target::MAX_SCREEN;
 use crate::vertex::VertexStage;
 use crate::{Error, Framebuffer, Mat4, Mesh, Shader};
 
@@ -46,8 +47,10 @@ pub struct Bins<'s, const B: usize> {
 
 impl<'s, const B: usize> Bins<'s, B> {
     /// Bins the triangles of `mesh` under `mvp` (and `opts.cull`) for a
-    /// `width x height` screen drawn in bands of `band_rows`. Fails if the
-    /// screen needs more than `B` bands, the mesh has more than 65536
+    /// `width x height` screen drawn in bands of `band_rows`. Fails if a
+    /// size is zero or `width` or `height` is past
+    /// [`MAX_SCREEN`](crate::target::MAX_SCREEN) (as [`Framebuffer`] does),
+    /// the screen needs more than `B` bands, the mesh has more than 65536
     /// triangles, or `storage` cannot hold the lists.
     pub fn new(
         storage: &'s mut [u16],
@@ -60,6 +63,9 @@ impl<'s, const B: usize> Bins<'s, B> {
     ) -> Result<Self, Error> {
         if width == 0 || height == 0 || band_rows == 0 {
             return Err(Error::ZeroSize);
+        }
+        if width > MAX_SCREEN || height > MAX_SCREEN {
+            return Err(Error::TooLarge { max: MAX_SCREEN });
         }
         let bands = height.div_ceil(band_rows);
         if bands > B {
