@@ -18,23 +18,25 @@ pub struct DrawOptions {
     pub cull: Cull,
 }
 
-/// What a draw call did, for callers who want to know.
+/// What a draw call did, for callers who want to know. Counters are `u64`
+/// and sums of `Stats` saturate: 4096 x 4096 pixels per triangle times any
+/// number of triangles cannot wrap them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Stats {
     /// Triangles submitted.
-    pub triangles: u32,
+    pub triangles: u64,
     /// Triangles (or pieces after clipping) that reached the span stage.
-    pub rasterized: u32,
+    pub rasterized: u64,
     /// Culled as back faces.
-    pub culled: u32,
+    pub culled: u64,
     /// Entirely outside the near, far or guard planes, or not finite.
-    pub clipped_away: u32,
+    pub clipped_away: u64,
     /// Zero area after snapping.
-    pub degenerate: u32,
+    pub degenerate: u64,
     /// Outside the screen or the band.
-    pub offscreen: u32,
+    pub offscreen: u64,
     /// Pixels rasterized: covered by a drawn triangle, before the depth test.
-    pub pixels: u32,
+    pub pixels: u64,
 }
 
 impl Stats {
@@ -49,13 +51,13 @@ impl Stats {
 
 impl core::ops::AddAssign for Stats {
     fn add_assign(&mut self, o: Stats) {
-        self.triangles += o.triangles;
-        self.rasterized += o.rasterized;
-        self.culled += o.culled;
-        self.clipped_away += o.clipped_away;
-        self.degenerate += o.degenerate;
-        self.offscreen += o.offscreen;
-        self.pixels += o.pixels;
+        self.triangles = self.triangles.saturating_add(o.triangles);
+        self.rasterized = self.rasterized.saturating_add(o.rasterized);
+        self.culled = self.culled.saturating_add(o.culled);
+        self.clipped_away = self.clipped_away.saturating_add(o.clipped_away);
+        self.degenerate = self.degenerate.saturating_add(o.degenerate);
+        self.offscreen = self.offscreen.saturating_add(o.offscreen);
+        self.pixels = self.pixels.saturating_add(o.pixels);
     }
 }
 
@@ -202,7 +204,9 @@ fn piece<S: Shader<N>, const N: usize, const DEPTH: bool>(
     match setup(v, opts.cull, opts.interp != Interp::Affine, vp, band) {
         Ok(tri) => {
             stats.rasterized += 1;
-            stats.pixels += raster::<S, N, DEPTH>(fb, &tri, shader, opts.interp);
+            // One piece covers at most 4096 x 4096 pixels: its u32 count is exact.
+            let covered = raster::<S, N, DEPTH>(fb, &tri, shader, opts.interp);
+            stats.pixels = stats.pixels.saturating_add(u64::from(covered));
         }
         Err(skip) => stats.count(skip),
     }

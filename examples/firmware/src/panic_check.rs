@@ -30,7 +30,7 @@ fn main() -> ! {
         )
     };
     let scenes = Scenes::new();
-    let mut sum = 0u32;
+    let mut sum = 0u64;
     for &scene in frame::SCENES {
         for y0 in (0..H).step_by(BAND) {
             if let Ok(fb) = Framebuffer::band(&mut px[..], W, W, H, y0, BAND) {
