@@ -124,12 +124,20 @@ impl Mat4 {
 
     /// gluPerspective: `fovy_deg` the vertical field of view in degrees,
     /// `aspect` width over height. Fails unless `0 < fovy < 180`,
-    /// `aspect > 0` and `0 < near < far`, all finite.
+    /// `aspect > 0` and `0 < near < far`, all finite, and unless the four
+    /// entries of the matrix come out as normal (finite, non-zero, not
+    /// subnormal) `f32`s: a `far` past `f32::MAX / 2`, or a field of view
+    /// or aspect so small or large that `cot(fovy / 2) / aspect` overflows
+    /// or vanishes, is an [`Error::BadParameter`](crate::Error::BadParameter)
+    /// rather than a matrix that clips everything away.
     ///
     /// ```
     /// use fixel::Mat4;
     /// assert!(Mat4::perspective(60.0, 4.0 / 3.0, 0.5, 100.0).is_ok());
     /// assert!(Mat4::perspective(60.0, 4.0 / 3.0, 0.0, 100.0).is_err());
+    /// assert!(Mat4::perspective(60.0, 4.0 / 3.0, 0.5, f32::MAX).is_err()); // far + near overflows
+    /// assert!(Mat4::perspective(1e-38, 1.0, 0.5, 100.0).is_err()); // cot(fovy / 2) overflows
+    /// assert!(Mat4::perspective(60.0, 1e-39, 0.5, 100.0).is_err()); // f / aspect overflows
     /// ```
     pub fn perspective(
         fovy_deg: f32,
@@ -160,6 +168,12 @@ impl Mat4 {
         m.cols[2][2] = (far + near) / (near - far);
         m.cols[2][3] = -1.0;
         m.cols[3][2] = 2.0 * far * near / (near - far);
+        let entries = [m.cols[0][0], m.cols[1][1], m.cols[2][2], m.cols[3][2]];
+        if !entries.iter().all(|v| v.is_normal()) {
+            return Err(crate::Error::BadParameter(
+                "perspective out of f32 range (fovy, aspect or far too extreme)",
+            ));
+        }
         Ok(m)
     }
 }
