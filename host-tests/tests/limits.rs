@@ -1,0 +1,235 @@
+//! Issue 15's cases: every bad size is an `Error` when a thing is made, and
+//! nothing drawn can wrap a counter or write outside the declared
+//! rectangle. (The same size checks on a 32-bit `usize` run in the
+//! firmware's `limits` image under QEMU: examples/firmware/src/limits.rs.)
+
+use embedded_graphics_core::pixelcolor::{Gray8, GrayColor, Rgb565, RgbColor};
+use fixel::material::volume::MAX_VOLUME_SIZE;
+use fixel::material::{Texture, Volume};
+use fixel::target::{DEPTH_FAR, MAX_SCREEN};
+use fixel::{
+    Bins, Camera, DrawOptions, Error, Flat, Framebuffer, Mat4, Mesh, MeshBuf, Stats, draw,
+};
+
+/// Case 1: `(rows - 1) * stride + width` overflowed, and a release build
+/// accepted rows 0 and 2 aliasing the same 4 pixels.
+#[test]
+fn band_with_a_huge_stride_is_an_error() {
+    let mut px = [Gray8::BLACK; 4];
+    let r = Framebuffer::band(&mut px, 4, 1 << 63, 3, 0, 3);
+    assert!(
+        matches!(r, Err(Error::SliceTooShort { len: 4, .. })),
+        "{r:?}"
+    );
+    for stride in [usize::MAX, usize::MAX / 2, (usize::MAX / 2) + 1, 1 << 62] {
+        let r = Framebuffer::band(&mut px, 4, stride, 3, 0, 3);
+        assert!(r.is_err(), "stride {stride}: {r:?}");
+        let r = Framebuffer::new(&mut px, 4, 2, stride);
+        assert!(r.is_err(), "stride {stride}: {r:?}");
+    }
+    // One row never needs the stride: any stride >= width is fine.
+    assert!(Framebuffer::band(&mut px, 4, usize::MAX, 3, 1, 1).is_ok());
+    // The 32-bit case of issue 15 (stride 2^31, 3 rows, 8 pixels) on 64 bits.
+    let mut px = [Gray8::BLACK; 8];
+    let r = Framebuffer::band(&mut px, 4, 1 << 31, 3, 0, 3);
+    assert_eq!(
+        r.unwrap_err(),
+        Error::SliceTooShort {
+            len: 8,
+            needed: (1 << 32) + 4
+        }
+    );
+}
+
+fn top_edge_triangle() -> ([[f32; 3]; 3], [[u16; 3]; 1]) {
+    // In clip space: a triangle touching the top edge of the screen.
+    (
+        [[-0.5, 0.95, 0.0], [0.5, 0.95, 0.0], [0.0, 1.0, 0.0]],
+        [[0, 1, 2]],
+    )
+}
+
+/// Case 2: `height as i32 - 1` overflowed for `height = 2^31`, and any
+/// width or height was accepted.
+#[test]
+fn bins_past_the_screen_limit_are_too_large() {
+    let (pos, tri) = top_edge_triangle();
+    let mesh = Mesh::new(&pos, &tri).unwrap();
+    let opts = DrawOptions::default();
+    let mut storage = [0u16; 64];
+    let big = [1usize << 31, 100_000, MAX_SCREEN + 1, usize::MAX];
+    for (w, h) in big
+        .iter()
+        .map(|&b| (320, b))
+        .chain(big.iter().map(|&b| (b, 240)))
+        .chain([(1 << 31, 1 << 31)])
+    {
+        let r = Bins::<16>::new(&mut storage, &mesh, &Mat4::IDENTITY, &opts, w, h, h.max(1));
+        assert_eq!(
+            r.unwrap_err(),
+            Error::TooLarge { max: MAX_SCREEN },
+            "{w}x{h}"
+        );
+    }
+    // At the limit it works, and the triangle on the top edge is binned in band 0.
+    let bins = Bins::<16>::new(
+        &mut storage,
+        &mesh,
+        &Mat4::IDENTITY,
+        &opts,
+        MAX_SCREEN,
+        MAX_SCREEN,
+        MAX_SCREEN / 16,
+    )
+    .unwrap();
+    assert_eq!(bins.band(0), &[0]);
+    assert!((1..16).all(|k| bins.band(k).is_empty()));
+}
+
+/// Case 3: `Stats::pixels` was a u32; 260 full-screen triangles on
+/// 4096 x 4096 are 260 * 2^24 pixels, more than 2^32.
+#[test]
+fn pixel_counter_does_not_wrap() {
+    const N: usize = 260;
+    let pos = [[-1.0f32, -1.0, 0.0], [3.0, -1.0, 0.0], [-1.0, 3.0, 0.0]];
+    let tris = [[0u16, 1, 2]; N];
+    let mesh = Mesh::new(&pos, &tris).unwrap();
+    let mut px = vec![Gray8::BLACK; MAX_SCREEN * MAX_SCREEN];
+    let mut fb = Framebuffer::new(&mut px, MAX_SCREEN, MAX_SCREEN, MAX_SCREEN).unwrap();
+    let stats = draw(
+        &mut fb,
+        &mesh,
+        &Mat4::IDENTITY,
+        &Flat(Gray8::WHITE),
+        &DrawOptions::default(),
+    );
+    let full = (MAX_SCREEN * MAX_SCREEN) as u64;
+    assert_eq!(stats.pixels, N as u64 * full);
+    assert!(stats.pixels > u64::from(u32::MAX));
+    assert_eq!(stats.triangles, N as u64);
+    // Sums of Stats saturate instead of wrapping.
+    let mut sum = Stats {
+        pixels: u64::MAX - 1,
+        triangles: u64::MAX,
+        ..Stats::default()
+    };
+    sum += stats;
+    assert_eq!((sum.pixels, sum.triangles), (u64::MAX, u64::MAX));
+}
+
+/// Case 4: sizes are multiplied with checks (a wrapped product on a 32-bit
+/// `usize` accepted 2 texels for a 4096^3 volume).
+#[test]
+fn size_products_are_checked() {
+    let t = [Gray8::BLACK; 2];
+    for (w, h, d) in [(4096, 4096, 4096), (4096, 4096, 256), (4096, 1, 4096)] {
+        let r = Volume::new(&t, w, h, d);
+        assert!(
+            matches!(r, Err(Error::SliceTooShort { len: 2, .. })),
+            "{r:?}"
+        );
+    }
+    assert_eq!(
+        Volume::new(&t, MAX_VOLUME_SIZE + 1, 1, 1).unwrap_err(),
+        Error::TooLarge {
+            max: MAX_VOLUME_SIZE
+        }
+    );
+    assert!(Volume::new(&t, 2, 1, 1).is_ok());
+    assert!(Texture::new(&t, 1 << 14, 1 << 14).is_err());
+    // Builders: 65536 x 65536 grid cells is too many, not a wrapped count.
+    let r = MeshBuf::<16, 16>::grid(u16::MAX, u16::MAX, [0.0; 2], [1.0; 2], 0.0, [1.0; 2]);
+    assert!(matches!(r, Err(Error::Capacity { .. })), "{r:?}");
+    let r = MeshBuf::<16, 16>::uv_sphere(u16::MAX, u16::MAX);
+    assert!(matches!(r, Err(Error::Capacity { .. })), "{r:?}");
+}
+
+/// Case 5: a perspective whose entries overflow (or vanish) is an error,
+/// never a matrix of inf or NaN that clips everything.
+#[test]
+fn perspective_out_of_range_is_an_error() {
+    let bad = [
+        (60.0, 1.0, 0.5, f32::MAX),
+        (60.0, 1.0, 0.5, f32::MAX / 2.0 * 1.01),
+        (60.0, 1.0, 1.0e30, 3.0e30),   // 2 far near overflows
+        (1.0e-38, 1.0, 0.5, 100.0),    // cot(fovy / 2) overflows
+        (1.0e-44, 1.0, 0.5, 100.0),    // subnormal fovy
+        (60.0, 1.0e-39, 0.5, 100.0),   // f / aspect overflows
+        (60.0, 1.0e-44, 0.5, 100.0),   // subnormal aspect
+        (60.0, f32::MAX, 0.5, 100.0),  // f / aspect vanishes
+        (60.0, 1.0, 1.0e-30, 1.0e-29), // 2 far near underflows
+    ];
+    for (fovy, aspect, near, far) in bad {
+        let r = Mat4::perspective(fovy, aspect, near, far);
+        assert!(r.is_err(), "{fovy} {aspect} {near} {far}: {r:?}");
+        let c = Camera::look_at_perspective(
+            [0.0, 0.0, 5.0],
+            [0.0; 3],
+            [0.0, 1.0, 0.0],
+            fovy,
+            aspect,
+            near,
+            far,
+        );
+        assert!(c.is_err());
+    }
+    // A sweep of extremes: whatever is Ok is finite.
+    let vals = [
+        0.0f32,
+        -0.0,
+        1.0e-45,
+        1.0e-38,
+        1.0e-30,
+        1.0e-6,
+        0.01,
+        0.5,
+        1.0,
+        60.0,
+        179.9999,
+        1.0e6,
+        1.0e30,
+        f32::MAX / 2.0,
+        f32::MAX,
+        f32::INFINITY,
+        f32::NAN,
+    ];
+    let mut ok = 0;
+    for &fovy in &vals {
+        for &aspect in &vals {
+            for &near in &vals {
+                for &far in &vals {
+                    if let Ok(m) = Mat4::perspective(fovy, aspect, near, far) {
+                        ok += 1;
+                        assert!(
+                            m.cols.iter().flatten().all(|v| v.is_finite()),
+                            "{fovy} {aspect} {near} {far}: {m:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+    assert!(ok > 100, "{ok}");
+}
+
+/// Case 6: `clear` wrote the whole depth slice; only `width * rows` is the
+/// band's.
+#[test]
+fn clear_writes_only_the_declared_rectangle() {
+    let (w, rows, stride) = (5, 3, 7);
+    let mut px = vec![Rgb565::BLUE; stride * rows + 4];
+    let mut depth = vec![7u16; w * rows + 9];
+    {
+        let mut fb = Framebuffer::band(&mut px, w, stride, 10, 2, rows)
+            .unwrap()
+            .with_depth(&mut depth)
+            .unwrap();
+        fb.clear(Rgb565::RED);
+    }
+    assert!(depth[..w * rows].iter().all(|&d| d == DEPTH_FAR));
+    assert!(depth[w * rows..].iter().all(|&d| d == 7));
+    for (i, &p) in px.iter().enumerate() {
+        let inside = i / stride < rows && i % stride < w;
+        assert_eq!(p, if inside { Rgb565::RED } else { Rgb565::BLUE }, "{i}");
+    }
+}
