@@ -5,9 +5,13 @@
 //! This is the only stage that writes memory, and it writes only inside the
 //! slices it was given: every row it hands out is a checked sub-slice.
 
+use core::convert::Infallible;
+
 use crate::Error;
 use embedded_graphics_core::{
+    Pixel,
     draw_target::DrawTarget,
+    geometry::OriginDimensions,
     pixelcolor::PixelColor,
     prelude::{Point, Size},
     primitives::Rectangle,
@@ -228,5 +232,138 @@ impl<'a, C: PixelColor> Framebuffer<'a, C> {
                 .copied()
         });
         display.fill_contiguous(&area, colors)
+    }
+
+    /// The columns `x0 .. x1` and band rows `r0 .. r1` (0-based in the
+    /// band) where `area` (screen coordinates) meets the band; empty ranges
+    /// if it misses. Computed in `i64`, so no rectangle can overflow it.
+    fn clip(&self, area: &Rectangle) -> (usize, usize, usize, usize) {
+        let (ax, ay) = (i64::from(area.top_left.x), i64::from(area.top_left.y));
+        let (aw, ah) = (i64::from(area.size.width), i64::from(area.size.height));
+        let (w, y0, rows) = (self.width as i64, self.y0 as i64, self.rows as i64);
+        let x0 = ax.clamp(0, w);
+        let x1 = (ax + aw).clamp(x0, w);
+        let r0 = (ay - y0).clamp(0, rows);
+        let r1 = (ay + ah - y0).clamp(r0, rows);
+        (x0 as usize, x1 as usize, r0 as usize, r1 as usize)
+    }
+}
+
+/// The whole screen, `width x screen_height`: a band reports the size of
+/// the screen it belongs to, so embedded-graphics lays out text and shapes
+/// in screen coordinates.
+impl<C: PixelColor> OriginDimensions for Framebuffer<'_, C> {
+    fn size(&self) -> Size {
+        Size::new(self.width as u32, self.screen_height as u32)
+    }
+}
+
+/// An embedded-graphics target in screen coordinates, for overlays (text,
+/// shapes, images) drawn over or under a rendered frame: a band keeps the
+/// pixels of its own rows and drops the rest, so the same overlay drawn
+/// into every band assembles into the whole picture. No depth test, depth
+/// untouched. `fill_contiguous` and `fill_solid` write whole row slices.
+///
+/// ```
+/// use embedded_graphics::mono_font::{MonoTextStyle, ascii::FONT_6X10};
+/// use embedded_graphics::pixelcolor::{Rgb565, RgbColor};
+/// use embedded_graphics::prelude::*;
+/// use embedded_graphics::primitives::{PrimitiveStyle, Rectangle};
+/// use embedded_graphics::text::Text;
+/// use fixel::Framebuffer;
+///
+/// // The screen the bands are sent to (here another framebuffer: it is a DrawTarget too).
+/// let mut screen = [Rgb565::BLACK; 64 * 32];
+/// let mut display = Framebuffer::new(&mut screen, 64, 32, 64).unwrap();
+///
+/// let mut band = [Rgb565::BLACK; 64 * 8];
+/// for y0 in (0..32).step_by(8) {
+///     let mut fb = Framebuffer::band(&mut band, 64, 64, 32, y0, 8).unwrap();
+///     fb.clear(Rgb565::BLACK);
+///     // ... draw the 3-D scene into the band, then the overlay on top:
+///     Rectangle::new(Point::new(2, 2), Size::new(60, 28))
+///         .into_styled(PrimitiveStyle::with_stroke(Rgb565::GREEN, 1))
+///         .draw(&mut fb)
+///         .unwrap();
+///     Text::new("fixel", Point::new(8, 18), MonoTextStyle::new(&FONT_6X10, Rgb565::WHITE))
+///         .draw(&mut fb)
+///         .unwrap();
+///     fb.flush_to(&mut display).unwrap();
+/// }
+/// assert_eq!(display.pixel(2, 2), Some(Rgb565::GREEN)); // the rectangle's corners,
+/// assert_eq!(display.pixel(61, 29), Some(Rgb565::GREEN)); // from the first and last band
+/// assert_eq!(display.pixel(30, 20), Some(Rgb565::BLACK)); // inside: not filled
+/// let text = (8..38).flat_map(|x| (8..20).map(move |y| (x, y)));
+/// assert!(text.filter(|&(x, y)| display.pixel(x, y) == Some(Rgb565::WHITE)).count() > 30);
+/// ```
+impl<C: PixelColor> DrawTarget for Framebuffer<'_, C> {
+    type Color = C;
+    type Error = Infallible;
+
+    fn draw_iter<I>(&mut self, pixels: I) -> Result<(), Infallible>
+    where
+        I: IntoIterator<Item = Pixel<C>>,
+    {
+        for Pixel(p, c) in pixels {
+            let (Ok(x), Ok(y)) = (usize::try_from(p.x), usize::try_from(p.y)) else {
+                continue;
+            };
+            if x >= self.width || y < self.y0 || y - self.y0 >= self.rows {
+                continue;
+            }
+            if let Some(px) = self.pixels.get_mut((y - self.y0) * self.stride + x) {
+                *px = c;
+            }
+        }
+        Ok(())
+    }
+
+    fn fill_contiguous<I>(&mut self, area: &Rectangle, colors: I) -> Result<(), Infallible>
+    where
+        I: IntoIterator<Item = C>,
+    {
+        let aw = area.size.width as usize;
+        let (x0, x1, r0, r1) = self.clip(area);
+        if aw == 0 || x0 >= x1 || r0 >= r1 {
+            return Ok(());
+        }
+        // Colours come row by row over the whole `area`: skip those of rows
+        // above the band and of columns left and right of the screen.
+        let above = (self.y0 + r0) as i64 - i64::from(area.top_left.y);
+        let lead = (x0 as i64 - i64::from(area.top_left.x)) as usize;
+        let trail = aw - (x1 - x0) - lead;
+        let mut colors = colors.into_iter();
+        for _ in 0..above {
+            if colors.nth(aw - 1).is_none() {
+                return Ok(());
+            }
+        }
+        for r in r0..r1 {
+            if lead > 0 && colors.nth(lead - 1).is_none() {
+                return Ok(());
+            }
+            let start = r * self.stride;
+            let Some(row) = self.pixels.get_mut(start + x0..start + x1) else {
+                return Ok(());
+            };
+            for (p, c) in row.iter_mut().zip(colors.by_ref()) {
+                *p = c;
+            }
+            if trail > 0 && colors.nth(trail - 1).is_none() {
+                return Ok(());
+            }
+        }
+        Ok(())
+    }
+
+    fn fill_solid(&mut self, area: &Rectangle, color: C) -> Result<(), Infallible> {
+        let (x0, x1, r0, r1) = self.clip(area);
+        for r in r0..r1 {
+            let start = r * self.stride;
+            if let Some(row) = self.pixels.get_mut(start + x0..start + x1) {
+                row.fill(color);
+            }
+        }
+        Ok(())
     }
 }
