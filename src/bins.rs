@@ -51,7 +51,8 @@ impl<'s, const B: usize> Bins<'s, B> {
     /// size is zero or `width` or `height` is past
     /// [`MAX_SCREEN`](crate::target::MAX_SCREEN) (as [`Framebuffer`] does),
     /// the screen needs more than `B` bands, the mesh has more than 65536
-    /// triangles, or `storage` cannot hold the lists.
+    /// triangles, or `storage` cannot hold the lists ([`storage_len`]
+    /// entries always can).
     pub fn new(
         storage: &'s mut [u16],
         mesh: &Mesh<'_>,
@@ -142,6 +143,48 @@ impl<'s, const B: usize> Bins<'s, B> {
     /// Number of bands.
     pub fn bands(&self) -> usize {
         self.bands
+    }
+}
+
+/// Storage ([`u16`] entries) that always suffices for [`Bins::new`]:
+/// every triangle listed in every band, `triangles * bands` with `bands =
+/// ceil(height / band_rows)` (saturating; a `const fn`, so it can size a
+/// `static` array). Triangles are listed only in the bands their rows
+/// touch, so a typical mesh needs far less (the firmware's `sphere_floor`
+/// about 2.3 entries per triangle for fifteen 16-row bands): this is the
+/// bound that cannot fail, whatever the camera.
+///
+/// ```
+/// use fixel::bins::{bands, storage_len};
+/// use fixel::{Bins, Camera, DrawOptions, MeshBuf};
+///
+/// const BANDS: usize = bands(240, 16); // 15
+/// let mut storage = [0u16; storage_len(12, BANDS)]; // a static in firmware
+/// assert_eq!(storage.len(), 12 * 15);
+///
+/// let cube = MeshBuf::<24, 12>::cube().unwrap();
+/// let mvp = Camera::look_at_perspective([0.0, 0.0, 2.5], [0.0; 3], [0.0, 1.0, 0.0], 90.0, 4.0 / 3.0, 0.5, 20.0)
+///     .unwrap()
+///     .view_projection();
+/// let bins = Bins::<BANDS>::new(&mut storage, &cube.mesh().unwrap(), &mvp, &DrawOptions::default(), 320, 240, 16);
+/// assert!(bins.is_ok());
+/// ```
+pub const fn storage_len(triangles: usize, bands: usize) -> usize {
+    triangles.saturating_mul(bands)
+}
+
+/// Number of bands of `band_rows` rows a screen `height` rows high is drawn
+/// in: `ceil(height / band_rows)` (0 if `band_rows` is 0).
+///
+/// ```
+/// assert_eq!(fixel::bins::bands(240, 16), 15);
+/// assert_eq!(fixel::bins::bands(241, 16), 16);
+/// ```
+pub const fn bands(height: usize, band_rows: usize) -> usize {
+    if band_rows == 0 {
+        0
+    } else {
+        height.div_ceil(band_rows)
     }
 }
 
