@@ -36,11 +36,14 @@ pub fn sqrt(x: f32) -> f32 {
 }
 
 /// `(sin x, cos x)`, absolute error under 2e-7 for |x| < 2^12, reduced by
-/// multiples of pi/2 with a two-part constant.
+/// multiples of pi/2 with a two-part constant. Any finite `x` gives values
+/// in `[-1, 1]` (up to rounding); NaN or infinite `x` gives NaN.
 ///
 /// ```
 /// let (s, c) = fixel::fmath::sin_cos(1.0);
 /// assert!((s - 0.841_470_98).abs() < 1e-6 && (c - 0.540_302_3).abs() < 1e-6);
+/// let (s, c) = fixel::fmath::sin_cos(f32::MAX);
+/// assert!(s.abs() <= 1.0 && c.abs() <= 1.0);
 /// ```
 pub fn sin_cos(x: f32) -> (f32, f32) {
     if !x.is_finite() {
@@ -50,7 +53,24 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
     const PIO2_HI: f32 = core::f32::consts::FRAC_PI_2; // f32 nearest pi/2
     const PIO2_LO: f32 = -4.371_139e-8; // pi/2 - PIO2_HI
     let k = floor(x * FRAC_2_PI + 0.5);
-    let r = (x - k * PIO2_HI) - k * PIO2_LO;
+    let mut r = (x - k * PIO2_HI) - k * PIO2_LO;
+    let mut quadrant = (k as i64).rem_euclid(4);
+    // Past about 2^24 the step above loses the low bits of k and leaves
+    // |r| far above pi/4 (up to inf at f32::MAX): reduce what is left
+    // again, a few passes at most, so that the result stays a bounded,
+    // deterministic (if meaningless) sine and cosine. Never runs for the
+    // |x| < 2^12 of the error bound, so those results are unchanged.
+    let mut passes = 0;
+    while !(r.abs() <= 1.0) {
+        passes += 1;
+        if passes > 8 || !r.is_finite() {
+            r = 0.0;
+            break;
+        }
+        let k = floor(r * FRAC_2_PI + 0.5);
+        r = (r - k * PIO2_HI) - k * PIO2_LO;
+        quadrant = (quadrant + (k as i64).rem_euclid(4)) % 4;
+    }
     let r2 = r * r;
     // Taylor polynomials, |r| <= pi/4 (+ a little): error < 1e-8 before rounding.
     let s = r
@@ -61,7 +81,7 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
         + r2 * (-0.5
             + r2 * (1.0 / 24.0
                 + r2 * (-1.0 / 720.0 + r2 * (1.0 / 40_320.0 + r2 * (-1.0 / 3_628_800.0)))));
-    match (k as i64).rem_euclid(4) {
+    match quadrant {
         0 => (s, c),
         1 => (c, -s),
         2 => (-s, -c),

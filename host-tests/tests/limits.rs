@@ -233,3 +233,43 @@ fn clear_writes_only_the_declared_rectangle() {
         assert_eq!(p, if inside { Rgb565::RED } else { Rgb565::BLUE }, "{i}");
     }
 }
+
+/// Found by the fuzzer: `fmath::sin_cos(5e22)` was `(inf, inf)` (the
+/// reduction by pi/2 leaves a huge remainder past 2^24), so
+/// `Mat4::rotate_y` of a huge angle gave an infinite matrix.
+#[test]
+fn sin_cos_of_any_finite_value_is_bounded() {
+    let mut x = 1.0f32;
+    let mut n = 0;
+    while x.is_finite() {
+        for v in [
+            x,
+            -x,
+            x * 1.37,
+            -x * 0.71,
+            f32::from_bits(x.to_bits() + 12_345),
+        ] {
+            if !v.is_finite() {
+                continue;
+            }
+            let (s, c) = fixel::fmath::sin_cos(v);
+            assert!(
+                s.abs() <= 1.0 + 1e-6 && c.abs() <= 1.0 + 1e-6,
+                "{v}: {s} {c}"
+            );
+            assert!((s * s + c * c - 1.0).abs() < 1e-5, "{v}: {s} {c}");
+            n += 1;
+        }
+        x *= 1.9;
+    }
+    assert!(n > 500);
+    for v in [f32::MAX, -f32::MAX, 4.98e22, 3.0e38] {
+        let (s, c) = fixel::fmath::sin_cos(v);
+        assert!(
+            s.abs() <= 1.0 + 1e-6 && c.abs() <= 1.0 + 1e-6,
+            "{v}: {s} {c}"
+        );
+    }
+    let m = Mat4::rotate_y(4.98e22).mul(&Mat4::rotate_x(f32::MAX));
+    assert!(m.cols.iter().flatten().all(|v| v.is_finite()), "{m:?}");
+}
