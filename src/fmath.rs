@@ -19,6 +19,7 @@ pub fn floor(x: f32) -> f32 {
 /// ```
 /// assert!((fixel::fmath::sqrt(2.0) - core::f32::consts::SQRT_2).abs() < 1e-6);
 /// assert_eq!(fixel::fmath::sqrt(0.0), 0.0);
+/// assert!((fixel::fmath::sqrt(1e-40) - 1e-20).abs() < 1e-26); // subnormal
 /// ```
 pub fn sqrt(x: f32) -> f32 {
     if !(x > 0.0) || !x.is_finite() {
@@ -27,6 +28,11 @@ pub fn sqrt(x: f32) -> f32 {
         } else {
             f32::NAN
         };
+    }
+    if x < f32::MIN_POSITIVE {
+        // Subnormal: the bit-level guess is far off; scale by 2^24 (exact)
+        // and halve the exponent back, 2^12.
+        return sqrt(x * 16_777_216.0) * (1.0 / 4096.0);
     }
     let mut y = f32::from_bits((x.to_bits() >> 1) + 0x1fbd_1df5);
     for _ in 0..3 {

@@ -273,3 +273,21 @@ fn sin_cos_of_any_finite_value_is_bounded() {
     let m = Mat4::rotate_y(4.98e22).mul(&Mat4::rotate_x(f32::MAX));
     assert!(m.cols.iter().flatten().all(|v| v.is_finite()), "{m:?}");
 }
+
+/// Found by the fuzzer: `fmath::sqrt` of a subnormal was 30 % off (the
+/// bit-level first guess assumes a normal number).
+#[test]
+fn sqrt_is_within_an_ulp_everywhere() {
+    let mut bits = 1u32;
+    while bits < 0x7f80_0000 {
+        let x = f32::from_bits(bits);
+        let got = f64::from(fixel::fmath::sqrt(x));
+        let want = f64::from(x).sqrt();
+        let ulp = f64::from(f32::from_bits((want as f32).to_bits() + 1)) - f64::from(want as f32);
+        assert!(
+            (got - want).abs() <= ulp,
+            "sqrt({x:e}) = {got:e}, want {want:e}"
+        );
+        bits = bits + 1 + bits / 997;
+    }
+}
