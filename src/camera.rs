@@ -93,7 +93,8 @@ impl Mat4 {
 
     /// gluLookAt: the view matrix of an eye at `eye` looking at `target`,
     /// with `up` pointing up. Fails if the eye is at the target, `up` is
-    /// parallel to the view direction, or an input is not finite.
+    /// parallel to the view direction, an input is not finite, or the eye
+    /// is so far out (near `f32::MAX`) that the matrix would not be.
     ///
     /// ```
     /// use fixel::Mat4;
@@ -112,14 +113,20 @@ impl Mat4 {
             "look_at up is parallel to the view direction",
         ))?;
         let u = cross(s, f);
-        Ok(Mat4 {
+        let m = Mat4 {
             cols: [
                 [s[0], u[0], -f[0], 0.0],
                 [s[1], u[1], -f[1], 0.0],
                 [s[2], u[2], -f[2], 0.0],
                 [-dot(s, eye), -dot(u, eye), dot(f, eye), 1.0],
             ],
-        })
+        };
+        if !m.cols.iter().flatten().all(|v| v.is_finite()) {
+            return Err(crate::Error::BadParameter(
+                "look_at eye too far out (the translation overflows f32)",
+            ));
+        }
+        Ok(m)
     }
 
     /// gluPerspective: `fovy_deg` the vertical field of view in degrees,

@@ -291,3 +291,24 @@ fn sqrt_is_within_an_ulp_everywhere() {
         bits = bits + 1 + bits / 997;
     }
 }
+
+/// Found by the fuzzer: `Mat4::look_at` with an eye near `f32::MAX`
+/// returned `Ok` with an infinite translation.
+#[test]
+fn look_at_far_out_is_an_error() {
+    let r = Mat4::look_at(
+        [3.4028235e38, -1.6025982, 7.7626886e-35],
+        [3.4028235e38, 0.07029247, -0.8630805],
+        [3.2051427e17, -3.9793825, 2.6715274],
+    );
+    assert!(r.is_err(), "{r:?}");
+    let big = [f32::MAX, 1.0e38, -3.0e38, 1.0e30, 1.0, 0.0];
+    for &a in &big {
+        for &b in &big {
+            let r = Mat4::look_at([a, b, a], [b, a, 0.5], [0.0, 1.0, 0.0]);
+            if let Ok(m) = r {
+                assert!(m.cols.iter().flatten().all(|v| v.is_finite()), "{m:?}");
+            }
+        }
+    }
+}
