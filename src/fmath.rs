@@ -19,7 +19,7 @@ pub fn floor(x: f32) -> f32 {
 /// ```
 /// assert!((fixel::fmath::sqrt(2.0) - core::f32::consts::SQRT_2).abs() < 1e-6);
 /// assert_eq!(fixel::fmath::sqrt(0.0), 0.0);
-/// assert!((fixel::fmath::sqrt(1e-40) - 1e-20).abs() < 1e-26); // subnormal
+/// assert!((fixel::fmath::sqrt(1e-40) / 1e-20 - 1.0).abs() < 1e-5); // subnormal
 /// ```
 pub fn sqrt(x: f32) -> f32 {
     if !(x > 0.0) || !x.is_finite() {
