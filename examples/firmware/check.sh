@@ -67,4 +67,16 @@ if [ -n "$size_tool" ]; then
     fi
   done
 fi
+
+# Issue 15: size checks on a 32-bit usize, overflow checks on (profile limits).
+echo
+cargo build --profile limits -q --target thumbv7em-none-eabihf --bin limits
+if timeout 120 qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic -monitor none -serial none \
+  -semihosting-config enable=on,target=native -kernel target/thumbv7em-none-eabihf/limits/limits > "$out/limits.txt"; then
+  tail -1 "$out/limits.txt"
+else
+  cat "$out/limits.txt" >&2
+  echo "limits: failed on thumbv7em" >&2
+  status=1
+fi
 exit $status
