@@ -20,6 +20,7 @@ pub fn floor(x: f32) -> f32 {
 /// ```
 /// assert!((fixel::fmath::sqrt(2.0) - core::f32::consts::SQRT_2).abs() < 1e-6);
 /// assert_eq!(fixel::fmath::sqrt(0.0), 0.0);
+/// assert!((fixel::fmath::sqrt(1e-40) / 1e-20 - 1.0).abs() < 1e-5); // subnormal
 /// ```
 pub fn sqrt(x: f32) -> f32 {
     if !(x > 0.0) || !x.is_finite() {
@@ -44,11 +45,14 @@ pub fn sqrt(x: f32) -> f32 {
 /// `(sin x, cos x)`, absolute error under 2.5e-7 for |x| < 2^12 (beyond, the
 /// error grows with |x|), reduced by multiples of pi/2 with a three-part
 /// constant whose first two parts have at most 12 significant bits, so
-/// their products with the multiple are exact.
+/// their products with the multiple are exact. Any finite `x` gives values
+/// in `[-1, 1]` (up to rounding); NaN or infinite `x` gives NaN.
 ///
 /// ```
 /// let (s, c) = fixel::fmath::sin_cos(1.0);
 /// assert!((s - 0.841_470_98).abs() < 1e-6 && (c - 0.540_302_3).abs() < 1e-6);
+/// let (s, c) = fixel::fmath::sin_cos(f32::MAX);
+/// assert!(s.abs() <= 1.0 && c.abs() <= 1.0);
 /// ```
 pub fn sin_cos(x: f32) -> (f32, f32) {
     if !x.is_finite() {
@@ -61,7 +65,24 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
     const P2: f32 = f32::from_bits(0x39FD_A000); // 4.837513e-4
     const P3: f32 = 7.549_79e-8;
     let k = floor(x * FRAC_2_PI + 0.5);
-    let r = ((x - k * P1) - k * P2) - k * P3;
+    let mut r = ((x - k * P1) - k * P2) - k * P3;
+    let mut quadrant = (k as i64).rem_euclid(4);
+    // Past about 2^24 the step above loses the low bits of k and leaves
+    // |r| far above pi/4 (up to inf at f32::MAX): reduce what is left
+    // again, a few passes at most, so that the result stays a bounded,
+    // deterministic (if meaningless) sine and cosine. Never runs for the
+    // |x| < 2^12 of the error bound, so those results are unchanged.
+    let mut passes = 0;
+    while !(r.abs() <= 1.0) {
+        passes += 1;
+        if passes > 8 || !r.is_finite() {
+            r = 0.0;
+            break;
+        }
+        let k = floor(r * FRAC_2_PI + 0.5);
+        r = ((r - k * P1) - k * P2) - k * P3;
+        quadrant = (quadrant + (k as i64).rem_euclid(4)) % 4;
+    }
     let r2 = r * r;
     // Taylor polynomials, |r| <= pi/4 (+ a little): error < 1e-8 before rounding.
     let s = r
@@ -72,7 +93,7 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
         + r2 * (-0.5
             + r2 * (1.0 / 24.0
                 + r2 * (-1.0 / 720.0 + r2 * (1.0 / 40_320.0 + r2 * (-1.0 / 3_628_800.0)))));
-    match (k as i64).rem_euclid(4) {
+    match quadrant {
         0 => (s, c),
         1 => (c, -s),
         2 => (-s, -c),
