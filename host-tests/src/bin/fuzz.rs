@@ -160,11 +160,11 @@ const PROBE_ABS: i64 = 8;
 /// Probe varyings are clamped to `+-PROBE_CLAMP`, so corners differ by at
 /// most 2e9, under the 2^31 the shader contract allows.
 const PROBE_CLAMP: f64 = 1.0e9;
-/// Known issue (reported, see the README's Reliability section): slivers,
-/// triangles whose smallest altitude in window space is under this many
-/// pixels, and clipped triangles can give varyings far outside
-/// their corners. Their excursions are counted and reported, and are
-/// findings only with `--strict-probe`; every other triangle's are findings.
+/// Slivers: triangles whose smallest altitude in window space is under
+/// this many pixels (and clipped triangles). Their varyings left their
+/// corners' range before set-up interpolated over the unsnapped corners;
+/// they are findings like any other now, and counted apart only with
+/// `--lenient-probe`.
 const SLIVER_PX: f64 = 0.5;
 /// Bands at most (the bins' capacity).
 const MAX_BANDS: usize = 64;
@@ -1222,7 +1222,7 @@ fn parse_args() -> Result<Args, String> {
             .unwrap_or(1),
         iter: None,
         iters: None,
-        strict_probe: false,
+        strict_probe: true,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -1241,9 +1241,10 @@ fn parse_args() -> Result<Args, String> {
             "--iter" => a.iter = Some(num(value()?)?),
             "--iters" => a.iters = Some(num(value()?)?),
             "--strict-probe" => a.strict_probe = true,
+            "--lenient-probe" => a.strict_probe = false,
             "-h" | "--help" => {
                 return Err(
-                    "usage: fuzz [--seconds N] [--seed S] [--iter I | --iters N] [--strict-probe]"
+                    "usage: fuzz [--seconds N] [--seed S] [--iter I | --iters N] [--strict-probe | --lenient-probe]"
                         .to_string(),
                 );
             }
