@@ -8,7 +8,7 @@
 //! bit-identical to drawing every triangle.
 
 use crate::render::{DrawOptions, Stats, draw_triangles};
-use crate::setup::{Cull, bounds};
+use crate::setup::{Cull, bounds_unchecked};
 use crate::target::MAX_SCREEN;
 use crate::vertex::VertexStage;
 use crate::{Error, Framebuffer, Mat4, Mesh, Shader};
@@ -212,9 +212,10 @@ fn band_range(
     // The set-up's own test, on the whole screen: the same rows it will walk.
     let vp = *stage.viewport();
     let screen = (0, height as i32 - 1);
-    let (first, last_row) = bounds([(a.x, a.y), (b.x, b.y), (c.x, c.y)], cull, &vp, screen)
-        .ok()?
-        .rows;
+    let (first, last_row) =
+        bounds_unchecked([(a.x, a.y), (b.x, b.y), (c.x, c.y)], cull, &vp, screen)
+            .ok()?
+            .rows;
     Some((
         first as usize / band_rows,
         (last_row as usize / band_rows).min(last),

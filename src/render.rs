@@ -2,7 +2,9 @@
 //! the stages in order — vertex, clip, set-up, span, shade, target.
 
 use crate::clip::{ClipVertex, Clipped, clip_coded};
-use crate::setup::{Bary2, Cull, Skip, Triangle, Viewport, WinVertex, bounds, setup, to_window};
+use crate::setup::{
+    Bary2, Cull, Skip, Triangle, Viewport, WinVertex, bounds_unchecked, setup_unchecked, to_window,
+};
 use crate::span::{Interp, draw_row, rows};
 use crate::vertex::VertexStage;
 use crate::{Framebuffer, Mat4, Mesh, Shader};
@@ -132,7 +134,9 @@ fn draw_mesh<S: Shader<N>, const N: usize, const DEPTH: bool>(
         if let [Some(a), Some(b), Some(c)] = all_inside {
             // Skip culled, empty and off-band triangles before any varying is made.
             let band = (fb.y0() as i32, (fb.y0() + fb.rows()) as i32 - 1);
-            if let Err(skip) = bounds([(a.x, a.y), (b.x, b.y), (c.x, c.y)], opts.cull, &vp, band) {
+            if let Err(skip) =
+                bounds_unchecked([(a.x, a.y), (b.x, b.y), (c.x, c.y)], opts.cull, &vp, band)
+            {
                 stats.count(skip);
                 continue;
             }
@@ -201,7 +205,7 @@ fn piece<S: Shader<N>, const N: usize, const DEPTH: bool>(
     stats: &mut Stats,
 ) {
     let band = (fb.y0() as i32, (fb.y0() + fb.rows()) as i32 - 1);
-    match setup(v, opts.cull, opts.interp != Interp::Affine, vp, band) {
+    match setup_unchecked(v, opts.cull, opts.interp != Interp::Affine, vp, band) {
         Ok(tri) => {
             stats.rasterized += 1;
             // One piece covers at most 4096 x 4096 pixels: its u32 count is exact.

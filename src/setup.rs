@@ -25,6 +25,10 @@ use crate::formats::{
 /// The clip stage's guard band keeps every vertex well inside it.
 pub const SUBPIXEL_LIMIT: i32 = 1 << 23;
 
+/// Largest unsnapped window coordinate (in [`AttrCoord`] units, 2^14 px)
+/// the set-up accepts; the guard band keeps every vertex inside it.
+pub const ATTR_FINE_LIMIT: i32 = 1 << 30;
+
 /// Which faces to skip.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Cull {
@@ -169,7 +173,25 @@ pub struct Bounds {
 /// The bounding rows and columns, area and orientation of a triangle at
 /// snapped positions `p`, or why it draws nothing: no pixel row of the band
 /// or column of the screen in its box, zero area, or a culled back face.
+/// Positions beyond [`SUBPIXEL_LIMIT`] (which the vertex stage never
+/// produces) are skipped as off-screen.
 pub fn bounds(
+    p: [(i32, i32); 3],
+    cull: Cull,
+    vp: &Viewport,
+    band: (i32, i32),
+) -> Result<Bounds, Skip> {
+    let mag = p
+        .iter()
+        .fold(0, |m, &(x, y)| m | x.unsigned_abs() | y.unsigned_abs());
+    if mag >= SUBPIXEL_LIMIT as u32 {
+        return Err(Skip::Offscreen);
+    }
+    bounds_unchecked(p, cull, vp, band)
+}
+
+/// [`bounds`] for positions the vertex stage made (within the subpixel range).
+pub(crate) fn bounds_unchecked(
     p: [(i32, i32); 3],
     cull: Cull,
     vp: &Viewport,
@@ -329,8 +351,38 @@ fn mul_bary(v: i64, f: i128) -> i128 {
 /// skipped before anything else is computed.
 ///
 /// The render stage calls [`bounds`] first, on positions alone, so that a
-/// triangle that will be skipped costs no varyings.
+/// triangle that will be skipped costs no varyings. Vertices the vertex
+/// stage cannot produce (positions beyond [`SUBPIXEL_LIMIT`], unsnapped
+/// ones beyond [`ATTR_FINE_LIMIT`], depth outside the `u16` range) are
+/// skipped as off-screen; the pipeline itself calls an unchecked twin.
 pub fn setup<const N: usize>(
+    v: [&WinVertex<N>; 3],
+    cull: Cull,
+    perspective: bool,
+    vp: &Viewport,
+    band: (i32, i32),
+) -> Result<Triangle<N>, Skip> {
+    let mag = v
+        .iter()
+        .fold(0, |m, c| m | c.x.unsigned_abs() | c.y.unsigned_abs());
+    // Beyond what the vertex stage produces (the guard band keeps window
+    // positions under 2^14 px, depth is a u16 in 16.8): skipped, so that no
+    // product below can overflow whoever calls this stage.
+    let fine = v
+        .iter()
+        .fold(0, |m, c| m | c.fx.unsigned_abs() | c.fy.unsigned_abs());
+    let z = v.iter().fold(0, |m, c| m.max(c.z as u32)); // negative: huge
+    if mag >= SUBPIXEL_LIMIT as u32
+        || fine >= ATTR_FINE_LIMIT as u32
+        || z > 65535 << DEPTH_FRAC_BITS
+    {
+        return Err(Skip::Offscreen);
+    }
+    setup_unchecked(v, cull, perspective, vp, band)
+}
+
+/// [`setup`] for vertices the vertex stage made (within the ranges it checks).
+pub(crate) fn setup_unchecked<const N: usize>(
     v: [&WinVertex<N>; 3],
     cull: Cull,
     perspective: bool,
@@ -342,7 +394,7 @@ pub fn setup<const N: usize>(
         rows,
         cols,
         swap,
-    } = bounds([v[0], v[1], v[2]].map(|c| (c.x, c.y)), cull, vp, band)?;
+    } = bounds_unchecked([v[0], v[1], v[2]].map(|c| (c.x, c.y)), cull, vp, band)?;
     let [v0, mut v1, mut v2] = v;
     if swap {
         core::mem::swap(&mut v1, &mut v2);

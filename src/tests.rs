@@ -892,3 +892,45 @@ fn uv_sphere_close_up_is_watertight() {
         }
     }
 }
+
+/// The public stage functions check their input: window vertices beyond
+/// the subpixel range, unsnapped coordinates past 2^14 px and depths
+/// outside the u16 range are skipped, without overflow (this runs with
+/// debug assertions).
+#[test]
+fn stage_functions_skip_what_the_vertex_stage_cannot_produce() {
+    use crate::setup::{ATTR_FINE_LIMIT, SUBPIXEL_LIMIT, Skip, Viewport, WinVertex, bounds, setup};
+    let vp = Viewport::new(64, 48);
+    let v = |x: i32, y: i32, fx: i32, fy: i32, z: i32| WinVertex {
+        x,
+        y,
+        fx,
+        fy,
+        z,
+        inv_h: 1.0,
+        var: [0i32; 1],
+    };
+    let ok = [
+        v(0, 0, 0, 0, 0),
+        v(5000, 0, 5000 << 8, 0, 0),
+        v(0, 5000, 0, 5000 << 8, 0),
+    ];
+    assert!(setup([&ok[0], &ok[1], &ok[2]], Cull::None, true, &vp, (0, 47)).is_ok());
+    for bad in [
+        v(i32::MAX, 0, 0, 0, 0),
+        v(i32::MIN, i32::MIN, 0, 0, 0),
+        v(SUBPIXEL_LIMIT, 0, 0, 0, 0),
+        v(0, 0, ATTR_FINE_LIMIT, 0, 0),
+        v(0, 0, 0, i32::MIN, 0),
+        v(0, 0, 0, 0, -1),
+        v(0, 0, 0, 0, i32::MAX),
+    ] {
+        let r = setup([&bad, &ok[1], &ok[2]], Cull::None, true, &vp, (0, 47));
+        assert_eq!(r.err(), Some(Skip::Offscreen), "{bad:?}");
+    }
+    let huge = [(i32::MAX, i32::MAX), (i32::MIN, 0), (0, i32::MIN)];
+    assert_eq!(
+        bounds(huge, Cull::None, &vp, (0, 47)).err(),
+        Some(Skip::Offscreen)
+    );
+}
