@@ -179,9 +179,9 @@ pub struct UvStats {
     pub max_err_magnified: f64,
     /// Largest bound `d (sqrt(r) - 1) / (sqrt(r) + 1)` over the measured pixels.
     pub max_bound: f64,
-    /// Largest `error - bound - 2^-8` (the contract: at most 0).
+    /// Largest `error - bound - uv_tolerance` (the contract: at most 0).
     pub max_excess: f64,
-    /// Pixel of the largest excess, with its error and bound.
+    /// Pixel of the largest excess, with its error and bound plus tolerance.
     pub worst: Option<((u32, u32), f64, f64)>,
 }
 
@@ -811,7 +811,10 @@ pub fn pixel_info(
             };
             let texel = |q: [f64; 2]| texel_of(&attrs(q).0);
             let grad = |q: [f64; 2]| {
-                let eps = 1.0 / 16.0;
+                // A small step, so that differences taken modulo the wrap
+                // period do not alias below 2^11 periods per pixel (slivers
+                // reach hundreds of texels per pixel across).
+                let eps = 1.0 / 1024.0;
                 let d = |a: [f64; 2], b: [f64; 2], k: usize| {
                     texel_diff(a[k], b[k], period[k]) / (2.0 * eps)
                 };
@@ -894,6 +897,19 @@ pub fn pixel_info(
     out
 }
 
+/// How far the f32 vertex stage may place a window position from the f64
+/// one: 2^-16 px each for x and y (the f32 rounding of coordinates under
+/// 512 px, and the 16.16 attribute coordinates), so 2^-15 px in all.
+pub const POSITION_TOL_PX: f64 = 1.0 / 32768.0;
+
+/// The contract's uv tolerance at a pixel: 2^-8 texel, plus what the f32
+/// vertex positions' own precision ([`POSITION_TOL_PX`]) moves uv there
+/// (the exact texel gradient times it: 3e-5 texel where the texture is not
+/// minified; it matters only where one pixel spans hundreds of texels).
+pub fn uv_tolerance(info: &PixelInfo) -> f64 {
+    TOL + info.grad * POSITION_TOL_PX
+}
+
 /// True if the colour lines apply at the pixel: the texture is not minified
 /// (gradient at most 1 texel/px).
 pub fn colour_applies(info: &PixelInfo) -> bool {
@@ -938,10 +954,10 @@ pub fn uv_stats(
                 st.max_err_magnified = st.max_err_magnified.max(e);
             }
             st.max_bound = st.max_bound.max(pi.bound);
-            let excess = e - pi.bound - TOL;
+            let excess = e - pi.bound - uv_tolerance(&pi);
             if excess > st.max_excess || excess.is_nan() {
                 st.max_excess = excess;
-                st.worst = Some(((x, y), e, pi.bound));
+                st.worst = Some(((x, y), e, pi.bound + uv_tolerance(&pi)));
             }
         }
     }

@@ -132,9 +132,13 @@ proptest! {
         (e, near) in eye(),
     ) {
         // Not edge-on: seen within 80 degrees of its normal, so snapping
-        // cannot fold the grid's sub-pixel-thin image over itself.
+        // cannot fold the grid's sub-pixel-thin image over itself (an eye
+        // closer to the plane is moved off it, not rejected).
         let len = (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
-        prop_assume!(e[2].abs() > 0.17 * len);
+        let mut e = e;
+        if e[2].abs() <= 0.17 * len {
+            e[2] = (0.5 * len).copysign(e[2]);
+        }
         let m = look(e, near);
         let n = 8usize;
         let mut pos = Vec::new();
