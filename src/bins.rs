@@ -49,7 +49,7 @@ impl<'s, const B: usize> Bins<'s, B> {
     /// Bins the triangles of `mesh` under `mvp` (and `opts.cull`) for a
     /// `width x height` screen drawn in bands of `band_rows`. Fails if a
     /// size is zero or `width` or `height` is past
-    /// [`MAX_SCREEN`](crate::target::MAX_SCREEN) (as [`Framebuffer`] does),
+    /// [`MAX_SCREEN`] (as [`Framebuffer`] does),
     /// the screen needs more than `B` bands, the mesh has more than 65536
     /// triangles, or `storage` cannot hold the lists ([`storage_len`]
     /// entries always can).

@@ -148,15 +148,16 @@ fn bands_assemble_the_overlay_of_the_whole_screen() {
         fb.fill_contiguous(&area, (0..54).map(color)).unwrap();
     }
     let mut screen = vec![Rgb565::BLUE; W * H];
-    let mut display = Framebuffer::new(&mut screen, W, H, W).unwrap();
-    for y0 in (0..H).step_by(4) {
-        let rows = 4.min(H - y0);
-        let mut band = vec![Rgb565::BLACK; W * rows];
-        let mut fb = Framebuffer::band(&mut band, W, W, H, y0, rows).unwrap();
-        fb.fill_contiguous(&area, (0..54).map(color)).unwrap();
-        fb.flush_to(&mut display).unwrap();
+    {
+        let mut display = Framebuffer::new(&mut screen, W, H, W).unwrap();
+        for y0 in (0..H).step_by(4) {
+            let rows = 4.min(H - y0);
+            let mut band = vec![Rgb565::BLACK; W * rows];
+            let mut fb = Framebuffer::band(&mut band, W, W, H, y0, rows).unwrap();
+            fb.fill_contiguous(&area, (0..54).map(color)).unwrap();
+            fb.flush_to(&mut display).unwrap();
+        }
     }
-    drop(display);
     assert_eq!(screen, full);
     assert_eq!(full[3 * W], color(2));
 }

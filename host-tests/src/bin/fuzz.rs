@@ -35,6 +35,9 @@
 //! cargo run --profile fuzz -p fixel-host-tests --bin fuzz -- --seed S --iters N  # digest of N
 //! ```
 
+// `!(x > 0.0)` reads "not positive, NaN included", as in the core.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use std::cell::Cell;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
@@ -500,6 +503,9 @@ fn window_extent(p: &[[f32; 3]; 3]) -> Option<f64> {
     Some(if longest > 0.0 { area2 / longest } else { 0.0 })
 }
 
+/// The worst excursion: excess, corners' min and max, the pixel's varyings.
+type Excursion = (i64, [i64; 3], [i64; 3], [i32; 3]);
+
 /// Varyings from a corner's uv (1/65536 units, clamped so that corners
 /// differ by less than 2^31) and colour, checked per pixel against the
 /// corners of the triangle being drawn.
@@ -509,7 +515,7 @@ struct Probe {
     pixels: Cell<u64>,
     /// The worst excess over the tolerance seen, with a description
     /// (of a triangle that is not a known case, or of any with `strict`).
-    bad: Cell<Option<(i64, [i64; 3], [i64; 3], [i32; 3])>>,
+    bad: Cell<Option<Excursion>>,
     /// Pixels of known cases (slivers, clipped) outside the tolerance.
     known: Cell<u64>,
     strict: bool,
@@ -989,8 +995,7 @@ fn constructors(r: &mut Rng) -> Check {
         if got.is_ok() {
             let needed = (rows as u128 - 1) * stride as u128 + w as u128;
             ensure!(
-                w >= 1
-                    && w <= MAX_SCREEN
+                (1..=MAX_SCREEN).contains(&w)
                     && sh <= MAX_SCREEN
                     && stride >= w
                     && rows >= 1
@@ -1008,10 +1013,9 @@ fn constructors(r: &mut Rng) -> Check {
             let dl = r.usize_in(0, 3000);
             let mut d = vec![7u16; dl];
             let (fw, fr) = (fb.width(), fb.rows());
-            if let Ok(mut fb) = fb.with_depth(&mut d) {
+            let accepted = fb.with_depth(&mut d).map(|mut fb| fb.clear(Gray8::BLACK));
+            if accepted.is_ok() {
                 ensure!(fw * fr <= dl, "with_depth accepted {dl} for {fw}x{fr}");
-                fb.clear(Gray8::BLACK);
-                drop(fb);
                 ensure!(
                     d[fw * fr..].iter().all(|&v| v == 7),
                     "clear wrote depth past width * rows"
@@ -1193,7 +1197,7 @@ fn iteration(seed: u64, iter: u64, strict: bool) -> Result<Outcome, String> {
     constructors(&mut r)?;
     let start = r.clone();
     let out = scene(&mut r, strict)?;
-    if iter % 4 == 0 {
+    if iter.is_multiple_of(4) {
         let known = KNOWN.with(|k| k.get());
         let again = scene(&mut start.clone(), strict)?;
         KNOWN.with(|k| k.set(known));
