@@ -21,7 +21,8 @@
 //! const CHECKER: [Rgb565; 4] = [Rgb565::BLACK, Rgb565::WHITE, Rgb565::WHITE, Rgb565::BLACK];
 //! let tex = Texture::new(&CHECKER, 2, 2).unwrap();
 //! let sampler = Sampler::new(tex).wrap(Wrap::Repeat, Wrap::Clamp);
-//! let shader: Textured<'_, Rgb565, Bilinear, Rgb888> = Textured::new(sampler);
+//! let shader = Textured::bilinear(sampler); // output colour inferred where it is drawn
+//! # let _: &Textured<'_, Rgb565, Bilinear, Rgb888> = &shader;
 //! // Half way between the texel centres of a row: the mean of black and white.
 //! assert_eq!(sampler.sample::<Bilinear>([0.5, 0.25]), Rgb888::new(128, 128, 128));
 //! ```
@@ -31,6 +32,7 @@ use core::marker::PhantomData;
 use embedded_graphics_core::pixelcolor::{Gray8, GrayColor, PixelColor, Rgb565, Rgb888, RgbColor};
 use fixed::types::I20F12;
 
+use crate::formats::{DEPTH_FINE_BITS, DepthFine, Step};
 use crate::{Corner, Error, Shader};
 
 /// A texel-space coordinate (`s = u W`): 20 integer bits (the texel index),
@@ -545,15 +547,21 @@ pub(crate) fn rgb888(c: [u32; 3]) -> Rgb888 {
 /// A filtered texture at the interpolated uv, in any output colour `O`.
 /// Varyings: `[s', t']` in [`TexelCoord`].
 ///
+/// Made with [`Textured::nearest`], [`Textured::bilinear`] or
+/// [`Textured::hermite`], which fix the filter and leave the output colour
+/// to be inferred from where the shader is used: drawn into a
+/// `Framebuffer<Rgb565>`, it writes Rgb565, with no type to spell out.
+///
 /// ```
-/// use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
-/// use fixel::material::{Hermite, Texture, Textured};
+/// use fixel::pixelcolor::{Rgb565, RgbColor};
+/// use fixel::material::{Texture, Textured};
 /// use fixel::{Corner, Shader};
 /// const T: [Rgb565; 1] = [Rgb565::CYAN];
-/// let shader = Textured::<_, Hermite, Rgb565>::new(Texture::new(&T, 1, 1).unwrap().into());
+/// let shader = Textured::hermite(Texture::new(&T, 1, 1).unwrap().into());
 /// let c = Corner { position: [0.0; 3], uv: [0.3, 0.7], color: [255; 3] };
 /// let v = shader.triangle(&[c; 3]);
-/// assert_eq!(shader.shade(&v[0]), Rgb565::CYAN);
+/// let out: Rgb565 = shader.shade(&v[0]);
+/// assert_eq!(out, Rgb565::CYAN);
 /// ```
 #[derive(Debug, Clone, Copy)]
 pub struct Textured<'a, C, F = Bilinear, O = Rgb888> {
@@ -562,12 +570,73 @@ pub struct Textured<'a, C, F = Bilinear, O = Rgb888> {
 }
 
 impl<'a, C: Texel, F: Filter, O> Textured<'a, C, F, O> {
-    /// The shader.
+    /// The shader with filter `F` and output colour `O` (as the type says;
+    /// see [`Textured::bilinear`] and its siblings to have them inferred).
     pub fn new(sampler: Sampler<'a, C>) -> Self {
         Textured {
             sampler,
             _m: PhantomData,
         }
+    }
+}
+
+impl<'a, C: Texel, O> Textured<'a, C, Nearest, O> {
+    /// The shader with the [`Nearest`] filter; the output colour `O` is
+    /// inferred from where the shader is used (the framebuffer it draws
+    /// into). For the texel itself with no conversion, [`Unfiltered`] is
+    /// faster.
+    ///
+    /// ```
+    /// use fixel::pixelcolor::{Gray8, GrayColor, Rgb888};
+    /// use fixel::material::{Texture, Textured};
+    /// use fixel::{Corner, Shader};
+    /// const T: [Rgb888; 2] = [Rgb888::new(0, 0, 0), Rgb888::new(200, 200, 200)];
+    /// let shader = Textured::nearest(Texture::new(&T, 2, 1).unwrap().into());
+    /// let c = Corner { position: [0.0; 3], uv: [0.75, 0.0], color: [255; 3] };
+    /// let out: Gray8 = shader.shade(&shader.triangle(&[c; 3])[0]);
+    /// assert_eq!(out.luma(), 200);
+    /// ```
+    pub fn nearest(sampler: Sampler<'a, C>) -> Self {
+        Textured::new(sampler)
+    }
+}
+
+impl<'a, C: Texel, O> Textured<'a, C, Bilinear, O> {
+    /// The shader with the [`Bilinear`] filter; the output colour `O` is
+    /// inferred from where the shader is used (the framebuffer it draws
+    /// into).
+    ///
+    /// ```
+    /// use fixel::pixelcolor::{Rgb565, RgbColor};
+    /// use fixel::material::{Texture, Textured};
+    /// use fixel::{Camera, DrawOptions, Framebuffer, MeshBuf, draw};
+    ///
+    /// # fn main() -> Result<(), fixel::Error> {
+    /// static TEXELS: [Rgb565; 4] = [Rgb565::RED, Rgb565::GREEN, Rgb565::BLUE, Rgb565::WHITE];
+    /// let shader = Textured::bilinear(Texture::new(&TEXELS, 2, 2)?.into());
+    /// let cube = MeshBuf::<24, 12>::cube()?;
+    /// let camera = Camera::look_at_perspective(
+    ///     [2.0, 2.0, 4.0], [0.0; 3], [0.0, 1.0, 0.0], 60.0, 1.0, 0.5, 50.0,
+    /// )?;
+    /// let mut pixels = [Rgb565::BLACK; 64 * 64];
+    /// let mut fb = Framebuffer::new(&mut pixels, 64, 64, 64)?;
+    /// // The shader writes Rgb565 because `fb` holds Rgb565.
+    /// let stats = draw(&mut fb, &cube.mesh()?, &camera.view_projection(), &shader, &DrawOptions::default());
+    /// assert!(stats.pixels > 500);
+    /// # Ok(())
+    /// # }
+    /// ```
+    pub fn bilinear(sampler: Sampler<'a, C>) -> Self {
+        Textured::new(sampler)
+    }
+}
+
+impl<'a, C: Texel, O> Textured<'a, C, Hermite, O> {
+    /// The shader with the [`Hermite`] filter; the output colour `O` is
+    /// inferred from where the shader is used (the framebuffer it draws
+    /// into). See [`Textured`] for an example.
+    pub fn hermite(sampler: Sampler<'a, C>) -> Self {
+        Textured::new(sampler)
     }
 }
 
@@ -624,6 +693,86 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
         self.sampler
             .nearest(TexelCoord::from_bits(v[0]), TexelCoord::from_bits(v[1]))
     }
+
+    /// Power-of-two tables with repeat: the texel address steps in 16.16
+    /// texels, wrapping (exact modulo 2^16 texels, a multiple of the
+    /// period), masked per pixel; the step keeps 16 of the 32.32 step's
+    /// fraction bits, so over 32 pixels the sample point moves less than
+    /// 2^-11 texel from the provided loop's. Other tables use that loop.
+    #[inline(always)]
+    fn shade_span<const DEPTH: bool>(
+        &self,
+        pixels: &mut [C],
+        depth: &mut [u16],
+        var: [i32; 2],
+        step: [Step; 2],
+        z: DepthFine,
+        dz: i32,
+    ) {
+        let t = &self.sampler.texture;
+        let (Some((lw, lh)), Some(table)) = (
+            self.sampler.pow2_repeat,
+            t.texels.get(..(t.width as usize) * (t.height as usize)),
+        ) else {
+            return nearest_span_general::<C, DEPTH>(self, pixels, depth, var, step, z, dz);
+        };
+        let (mw, mh) = ((1u32 << lw) - 1, (1u32 << lh) - 1);
+        // 20.12 -> 16.16 (wrapping), half a 2^-12 unit up as the provided loop rounds.
+        let texel_frac = 16 - TEXEL_FRAC_BITS;
+        let start = |v: i32| ((v as u32) << texel_frac).wrapping_add(1 << (texel_frac - 1));
+        let (mut u, mut v) = (start(var[0]), start(var[1]));
+        let (du, dv) = ((step[0] >> 28) as u32, (step[1] >> 28) as u32);
+        let fallback = t.fallback;
+        let texel = |u: u32, v: u32| {
+            let i = (((v >> 16) & mh) << lw) | ((u >> 16) & mw);
+            table.get(i as usize).copied().unwrap_or(fallback)
+        };
+        if DEPTH {
+            let mut z = z;
+            for (p, d) in pixels.iter_mut().zip(depth.iter_mut()) {
+                let zz = (z >> DEPTH_FINE_BITS) as u16;
+                if zz < *d {
+                    *d = zz;
+                    *p = texel(u, v);
+                }
+                u = u.wrapping_add(du);
+                v = v.wrapping_add(dv);
+                z = z.wrapping_add(dz as u32);
+            }
+        } else {
+            for p in pixels.iter_mut() {
+                *p = texel(u, v);
+                u = u.wrapping_add(du);
+                v = v.wrapping_add(dv);
+            }
+        }
+    }
+}
+
+/// The provided span loop of [`Shader::shade_span`] for [`Unfiltered`]
+/// (tables that are not power-of-two repeats).
+#[inline(never)]
+fn nearest_span_general<C: Texel, const DEPTH: bool>(
+    shader: &Unfiltered<'_, C>,
+    pixels: &mut [C],
+    depth: &mut [u16],
+    var: [i32; 2],
+    step: [Step; 2],
+    z: DepthFine,
+    dz: i32,
+) {
+    struct Plain<'s, 'a, C>(&'s Unfiltered<'a, C>);
+    impl<C: Texel> Shader<2> for Plain<'_, '_, C> {
+        type Color = C;
+        fn triangle(&self, c: &[Corner; 3]) -> [[i32; 2]; 3] {
+            self.0.triangle(c)
+        }
+        #[inline(always)]
+        fn shade(&self, v: &[i32; 2]) -> C {
+            self.0.shade(v)
+        }
+    }
+    Plain(shader).shade_span::<DEPTH>(pixels, depth, var, step, z, dz);
 }
 
 /// Fractional bits of a modulation varying: 255 (full) is `1 << 15`.

@@ -1,8 +1,7 @@
-//! Known issues found by the fuzzer (host-tests/src/bin/fuzz.rs) in code
-//! this branch may not change (setup.rs): each test fails today and is
-//! `#[ignore]`d; run them with `cargo test -p fixel-host-tests --test
-//! known_issues -- --ignored`. Remove the `ignore` when fixed (and the
-//! fuzzer's `SLIVER_PX` exemption, or run it with `--strict-probe`).
+//! A case the fuzzer (host-tests/src/bin/fuzz.rs) found: varyings of a
+//! sub-pixel sliver far outside their corners' range, with attribute
+//! planes built from the snapped corners. Set-up now interpolates over the
+//! unsnapped corners and clamps to the corners' range; this keeps it so.
 
 use std::cell::Cell;
 
@@ -47,7 +46,6 @@ impl Shader<3> for Probe {
 /// modes (affine is fine here; the fuzzer finds affine cases too). Found
 /// by the fuzzer, `--seed 0x1 --iter 2182`.
 #[test]
-#[ignore = "known issue in setup.rs: varyings of sub-pixel slivers leave their corners' range"]
 fn sliver_varyings_stay_within_their_corners() {
     let mvp = Mat4 {
         cols: [

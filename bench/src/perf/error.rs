@@ -1,26 +1,25 @@
 //! Error of each benchmark mode against the `f64` reference drawn exactly
 //! perspective-correct with the same filter (the ideal image, so a span
 //! mode's error includes its interpolation error): colour statistics and
-//! uv error from [`metrics::compare`](crate::metrics::compare), and the
+//! uv error from [`metrics::compare`](fixel_host_tests::metrics::compare), and the
 //! measured uv error against exact perspective beside the accuracy
 //! contract's per-pixel bound, computed by the same code the contract tests
 //! assert with ([`accuracy::pixel_info`] and [`accuracy::uv_stats`], per
 //! draw call): in span modes `d (sqrt(r) - 1) / (sqrt(r) + 1)` of the span
 //! each pixel lies in (`d` the span's larger texel extent, `r >= 1` the
-//! ratio of `h` at its ends; conventions §4), plus the allowance of 2^-8
-//! texel and the 1/256 px snap's uv change.
+//! ratio of `h` at its ends; conventions §4), plus 2^-8 texel.
 
 use super::{DrawData, Filter, H, Mode, PerfScene, Runner, SceneId, W};
-use crate::accuracy::{self, PixelInfo, UvStats};
-use crate::core::Geometry;
-use crate::metrics::{Candidate, Comparison, Tolerances, compare};
-use crate::reference::clip::NATTR;
-use crate::reference::{
-    self, Cull, DrawCall, M4, RefImage, RefMaterial, RefScene, RefTexture, RefVertex, TriId, Wrap,
-};
 use embedded_graphics_core::pixelcolor::{PixelColor, Rgb888};
 use fixel::material::{Bilinear, Hermite, Nearest, Textured};
 use fixel::{Corner, Framebuffer, Interp, Shader};
+use fixel_host_tests::accuracy::{self, PixelInfo, UvStats};
+use fixel_host_tests::core::Geometry;
+use fixel_host_tests::metrics::{Candidate, Comparison, Tolerances, compare};
+use fixel_host_tests::reference::clip::NATTR;
+use fixel_host_tests::reference::{
+    self, Cull, DrawCall, M4, RefImage, RefMaterial, RefScene, RefTexture, RefVertex, TriId, Wrap,
+};
 use fixel_scenes::sphere_floor::{TEX, TEXTURE};
 use image::RgbImage;
 use std::collections::HashMap;
@@ -75,7 +74,7 @@ pub fn reference_frame(scene: &PerfScene, filter: Filter) -> RefImage {
 
 /// The span length of a mode (`None` per pixel, `u32::MAX` affine: the whole row).
 pub fn span_len(i: Interp) -> Option<u32> {
-    crate::core::span_len(i)
+    fixel_host_tests::core::span_len(i)
 }
 
 /// One draw call of a benchmark scene as the accuracy code's [`Geometry`]
@@ -94,7 +93,7 @@ pub fn draw_geometry(d: &DrawData) -> Geometry {
 /// Per pixel of `exact` (the draws drawn exactly perspective-correct, in
 /// order, as one frame), what the accuracy contract knows about it
 /// ([`accuracy::pixel_info`], the code `tests/accuracy_contract.rs` asserts
-/// with): the texel gradient, the 1/256 px snap's uv change and, for spans
+/// with): the texel gradient and, for spans
 /// of `n` pixels (`Some(u32::MAX)`: one span per row), the bound
 /// `d (sqrt(r) - 1) / (sqrt(r) + 1)` of the pixel's span on the triangle
 /// that wins it. `pixel_info` reads one draw call, so each draw is measured
@@ -204,8 +203,7 @@ pub struct ModeError {
     pub comparison: Comparison,
     /// uv against exact perspective, by [`accuracy::uv_stats`] on the
     /// per-pixel figures of [`uv_info`]: in span modes beside the span bound
-    /// (`max_excess` is the largest error - bound - allowance, the
-    /// allowance 2^-8 texel plus the snap's uv change; <= 0 meets line 3 of
+    /// (`max_excess` is the largest error - bound - 2^-8 texel; <= 0 meets line 3 of
     /// docs/accuracy.md), per pixel beside bound 0 (line 2); in affine mode
     /// only the error means something (no bound: the core's affine row ends
     /// are not exact).
@@ -325,7 +323,7 @@ impl ErrorCtx {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::accuracy::{Case, Scene, geometry, ref_material, run};
+    use fixel_host_tests::accuracy::{Case, Scene, geometry, ref_material, run};
 
     /// The report's uv figures equal the accuracy contract's on the
     /// contract's cube (nearest, span16), drawn as one call and split in two.
@@ -359,7 +357,7 @@ mod tests {
         let info2 = uv_info(&[a, b], Some(16), &two, size, wrap);
         let got2 = accuracy::uv_stats(&two, &o.candidate, &info2, size, wrap);
         println!(
-            "cube nearest span16: measured max {:.5} texel, largest span bound {:.5}, max over bound + allowance {:+.5} (contract {:.5} / {:.5} / {:+.5})",
+            "cube nearest span16: measured max {:.5} texel, largest span bound {:.5}, max over bound + 2^-8 {:+.5} (contract {:.5} / {:.5} / {:+.5})",
             got2.max_err,
             got2.max_bound,
             got2.max_excess,
