@@ -163,12 +163,6 @@ const PROBE_ABS: i64 = 8;
 /// Probe varyings are clamped to `+-PROBE_CLAMP`, so corners differ by at
 /// most 2e9, under the 2^31 the shader contract allows.
 const PROBE_CLAMP: f64 = 1.0e9;
-/// Known issue (reported, see the README's Reliability section): slivers,
-/// triangles whose smallest altitude in window space is under this many
-/// pixels, and clipped triangles can give varyings far outside
-/// their corners. Their excursions are counted and reported, and are
-/// findings only with `--strict-probe`; every other triangle's are findings.
-const SLIVER_PX: f64 = 0.5;
 /// Bands at most (the bins' capacity).
 const MAX_BANDS: usize = 64;
 
@@ -468,8 +462,6 @@ impl<C: PixelColor + core::fmt::Debug> Target<C> {
 // The probe shader
 
 thread_local! {
-    /// Probe pixels of known cases outside the tolerance (see [`SLIVER_PX`]).
-    static KNOWN: Cell<u64> = const { Cell::new(0) };
     /// The transform and screen of the draw call in progress (for the probe's report).
     static CURRENT: Cell<(Mat4, usize, usize)> = const { Cell::new((Mat4::IDENTITY, 1, 1)) };
 }
@@ -513,12 +505,8 @@ struct Probe {
     lo: Cell<[i64; 3]>,
     hi: Cell<[i64; 3]>,
     pixels: Cell<u64>,
-    /// The worst excess over the tolerance seen, with a description
-    /// (of a triangle that is not a known case, or of any with `strict`).
+    /// The worst excess over the tolerance seen, with a description.
     bad: Cell<Option<Excursion>>,
-    /// Pixels of known cases (slivers, clipped) outside the tolerance.
-    known: Cell<u64>,
-    strict: bool,
     /// The corners' positions of the triangle being drawn, and of the worst one.
     pos: Cell<[[f32; 3]; 3]>,
     bad_pos: Cell<[[f32; 3]; 3]>,
@@ -526,10 +514,8 @@ struct Probe {
 }
 
 impl Probe {
-    fn new(strict: bool) -> Self {
+    fn new() -> Self {
         Probe {
-            known: Cell::new(0),
-            strict,
             lo: Cell::new([0; 3]),
             hi: Cell::new([0; 3]),
             pixels: Cell::new(0),
@@ -560,16 +546,10 @@ impl Shader<3> for Probe {
             let tol = ((hi[k] - lo[k]) >> PROBE_REL) + PROBE_ABS;
             let x = i64::from(v[k]);
             let excess = (lo[k] - tol - x).max(x - hi[k] - tol);
-            if excess > 0 {
-                let extent = window_extent(&self.pos.get());
-                let known = extent.is_none_or(|e| e < SLIVER_PX);
-                if known && !self.strict {
-                    self.known.set(self.known.get() + 1);
-                } else if self.bad.get().is_none_or(|b| b.0 < excess) {
-                    self.bad.set(Some((excess, lo, hi, *v)));
-                    self.bad_pos.set(self.pos.get());
-                    self.bad_extent.set(extent);
-                }
+            if excess > 0 && self.bad.get().is_none_or(|b| b.0 < excess) {
+                self.bad.set(Some((excess, lo, hi, *v)));
+                self.bad_pos.set(self.pos.get());
+                self.bad_extent.set(window_extent(&self.pos.get()));
             }
         }
         Rgb565::new(
@@ -845,7 +825,7 @@ fn random_wrap(r: &mut Rng) -> Wrap {
 }
 
 /// One scene: tables, transforms, options, a shader.
-fn scene(r: &mut Rng, strict_probe: bool) -> Result<Outcome, String> {
+fn scene(r: &mut Rng) -> Result<Outcome, String> {
     let tables = random_tables(r);
     let mesh = tables.mesh();
     let (width, height) = random_screen(r);
@@ -952,9 +932,8 @@ fn scene(r: &mut Rng, strict_probe: bool) -> Result<Outcome, String> {
             Err(_) => render(r, &f, &mesh, &Flat(Rgb565::GREEN))?,
         },
         _ => {
-            let probe = Probe::new(strict_probe);
+            let probe = Probe::new();
             let out = render(r, &f, &mesh, &probe)?;
-            KNOWN.with(|k| k.set(k.get() + probe.known.get()));
             if let Some((excess, lo, hi, v)) = probe.bad.get() {
                 return Err(format!(
                     "probe: varyings {v:?} outside corners lo {lo:?} hi {hi:?} by {excess} past the tolerance \
@@ -1192,15 +1171,13 @@ fn constructors(r: &mut Rng) -> Check {
 
 /// One iteration: constructors, then a scene (twice every fourth iteration:
 /// the same bits both times).
-fn iteration(seed: u64, iter: u64, strict: bool) -> Result<Outcome, String> {
+fn iteration(seed: u64, iter: u64) -> Result<Outcome, String> {
     let mut r = Rng::for_iteration(seed, iter);
     constructors(&mut r)?;
     let start = r.clone();
-    let out = scene(&mut r, strict)?;
+    let out = scene(&mut r)?;
     if iter.is_multiple_of(4) {
-        let known = KNOWN.with(|k| k.get());
-        let again = scene(&mut start.clone(), strict)?;
-        KNOWN.with(|k| k.set(known));
+        let again = scene(&mut start.clone())?;
         ensure!(
             again == out,
             "not deterministic: {out:?} then {again:?} from the same seed"
@@ -1214,7 +1191,6 @@ struct Args {
     seed: u64,
     iter: Option<u64>,
     iters: Option<u64>,
-    strict_probe: bool,
 }
 
 fn parse_args() -> Result<Args, String> {
@@ -1226,7 +1202,6 @@ fn parse_args() -> Result<Args, String> {
             .unwrap_or(1),
         iter: None,
         iters: None,
-        strict_probe: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -1244,11 +1219,9 @@ fn parse_args() -> Result<Args, String> {
             "--seed" => a.seed = num(value()?)?,
             "--iter" => a.iter = Some(num(value()?)?),
             "--iters" => a.iters = Some(num(value()?)?),
-            "--strict-probe" => a.strict_probe = true,
             "-h" | "--help" => {
                 return Err(
-                    "usage: fuzz [--seconds N] [--seed S] [--iter I | --iters N] [--strict-probe]"
-                        .to_string(),
+                    "usage: fuzz [--seconds N] [--seed S] [--iter I | --iters N]".to_string(),
                 );
             }
             _ => return Err(format!("unknown flag {flag}")),
@@ -1314,7 +1287,6 @@ fn main() {
         _ => (0, u64::MAX),
     };
     let mut digest = 0xcbf2_9ce4_8422_2325u64;
-    let mut first_known: Option<u64> = None;
     let (mut draws, mut pixels, mut done, mut findings) = (0u64, 0u64, 0u64, 0u64);
     for i in first..last {
         if args.iter.is_none() && args.iters.is_none() && t0.elapsed() >= deadline {
@@ -1322,12 +1294,9 @@ fn main() {
         }
         started.store(t0.elapsed().as_secs(), Ordering::SeqCst);
         current.store(i, Ordering::SeqCst);
-        let result = catch_unwind(AssertUnwindSafe(|| iteration(seed, i, args.strict_probe)));
+        let result = catch_unwind(AssertUnwindSafe(|| iteration(seed, i)));
         let msg = match result {
             Ok(Ok(out)) => {
-                if first_known.is_none() && KNOWN.with(|k| k.get()) > 0 {
-                    first_known = Some(i);
-                }
                 fnv(&mut digest, out.hash);
                 draws += out.draws;
                 pixels += out.pixels;
@@ -1348,14 +1317,6 @@ fn main() {
         findings += 1;
     }
     current.store(u64::MAX, Ordering::SeqCst);
-    if let Some(i) = first_known {
-        println!(
-            "fuzz: known issue, not a finding without --strict-probe: {} probe pixels of sliver \
-             (smallest altitude under {SLIVER_PX} px) or clipped triangles had varyings outside their corners; \
-             first at --seed {seed:#x} --iter {i}",
-            KNOWN.with(|k| k.get())
-        );
-    }
     println!(
         "fuzz: seed {seed:#x}: {done} iterations, {draws} draw calls, {pixels} pixels in {:.1} s, {findings} findings, digest {digest:016x}",
         t0.elapsed().as_secs_f64()
