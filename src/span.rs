@@ -198,6 +198,13 @@ where
     S: Shader<N>,
 {
     let n = pixels.len() as u32;
+    if N == 0 {
+        // No varyings: only depth, which is screen-linear, so one knot per
+        // row and its constant step serve every mode.
+        let a = tri.resolve(start);
+        fill::<S, N, DEPTH>(shader, pixels, depth, a, [0; N], tri.dz_dx);
+        return n;
+    }
     let log2 = match interp {
         Interp::Perspective => {
             per_pixel::<S, N, DEPTH>(tri, shader, start, pixels, depth);
