@@ -1,4 +1,4 @@
-//! The accuracy scenes of issue 4 and the code that measures the core
+//! The accuracy scenes and the code that measures the core
 //! against the reference on each (scene, filter, mode): used by the
 //! contract tests (`tests/accuracy_contract.rs`), the figures table of
 //! docs/accuracy.md (`cargo run --release -p fixel-host-tests --bin accuracy`)
@@ -21,7 +21,7 @@ use fixel::{Camera, Cull, Interp, Mat4, MeshBuf, Shader};
 /// Screen size of the accuracy scenes.
 pub const SIZE: u32 = 128;
 
-/// The scenes of issue 4.
+/// The accuracy scenes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Scene {
     /// A rotated cube, an 8x8 Rgb565 texture of random colours on every face, depth on.

@@ -29,7 +29,7 @@ fn band_with_a_huge_stride_is_an_error() {
     }
     // One row never needs the stride: any stride >= width is fine.
     assert!(Framebuffer::band(&mut px, 4, usize::MAX, 3, 1, 1).is_ok());
-    // The 32-bit case of issue 15 (stride 2^31, 3 rows, 8 pixels) on 64 bits.
+    // The 32-bit case (stride 2^31, 3 rows, 8 pixels), here on 64 bits.
     let mut px = [Gray8::BLACK; 8];
     let r = Framebuffer::band(&mut px, 4, 1 << 31, 3, 0, 3);
     assert_eq!(

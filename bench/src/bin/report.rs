@@ -1,4 +1,4 @@
-//! The speed-against-error report (issue 7):
+//! The speed-against-error report:
 //! `cargo run --release -p fixel-bench --bin report [--quick] [--out DIR] [--firmware FILE]`
 //! writes `DIR/speed-vs-error.md`, `DIR/speed-vs-error.png` and the peers'
 //! frames `DIR/peers/*.png` (DIR defaults to `docs`). `--quick` times 3
@@ -786,7 +786,7 @@ fn markdown(
     s
 }
 
-/// The firmware targets of issue 7 against the QEMU instruction counts.
+/// The firmware targets against the QEMU instruction counts.
 fn firmware_targets(s: &mut String, rows: &[Row], fwi: &FirmwareInfo<'_>) {
     let _ = writeln!(
         s,

@@ -1,4 +1,4 @@
-//! Speed against error (issue 7): the benchmark scenes (`sphere_floor` of
+//! Speed against error: the benchmark scenes (`sphere_floor` of
 //! `docs/sphere_floor.md`, a textured cube, a full-screen
 //! perspective quad), every mode (filter x interpolation x format) drawn by
 //! the core, frame timing, the error of each mode against the float

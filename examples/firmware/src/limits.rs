@@ -1,4 +1,4 @@
-//! Size checks on a 32-bit `usize` (issue 15): the constructors whose size
+//! Size checks on a 32-bit `usize`: the constructors whose size
 //! arithmetic wrapped on thumbv7em, called with the sizes that broke them,
 //! in a build with overflow checks and debug assertions on (profile
 //! `limits`), so an unchecked product is a panic here and a wrong `Ok` a

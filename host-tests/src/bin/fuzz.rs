@@ -1,4 +1,4 @@
-//! fuzz: a seeded random driver of fixel's public API (issue 15).
+//! fuzz: a seeded random driver of fixel's public API.
 //!
 //! Every iteration draws a random scene (mesh with ordinary and extreme
 //! coordinates, random or singular matrices, every shader and interpolation
