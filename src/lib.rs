@@ -15,7 +15,7 @@
 //! Mesh + Camera -> vertex  transform, outcode, divide (cached per vertex)
 //!               -> clip    near/far and guard-band planes, homogeneous space
 //!               -> setup   snap to 1/256 px, cull, exact edge functions,
-//!                          integer planes for 1/h, a/h and depth
+//!                          barycentrics over the unsnapped corners
 //!               -> span    exact row bounds, spans stepped (perspective per
 //!                          pixel, every 8/16/32 pixels, or affine)
 //!               -> material texture tables, 3-D arrays, stripes, sphere map

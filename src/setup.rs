@@ -6,13 +6,14 @@
 //! Edge functions are exact `i64` integers over snapped coordinates, with
 //! Direct3D's top-left rule, so triangles that share an edge never both draw
 //! a pixel and never leave a gap, whatever their `h`. Attributes use the
-//! notes' perspective-correct interpolation (11.4): `1/h` and `a/h` are
-//! linear in screen space, so the set-up builds integer planes for
-//! `q = w` (`w = 1/h` relative to the nearest corner) and, per varying,
-//! `m = w (a - a_0)`, and the span stage divides: `a = a_0 + m / q`.
-//! Planes are exact integer functions of the pixel (no accumulated
-//! stepping error: stepping and direct evaluation give the same bits), with
-//! gradients rounded once, in `i128`, at set-up.
+//! notes' perspective-correct interpolation (11.4) over the *unsnapped*
+//! corners (as Mesa's llvmpipe does: coverage snapped, attributes not):
+//! the set-up builds exact integer barycentric numerators `B_1`, `B_2`
+//! ([`BaryFn`]) and one reciprocal of the doubled area; the span stage
+//! steps the numerators exactly and takes, at each knot, the mean
+//! `sum b w a / sum b w` (`w = 1/h`) clamped to the corners' range
+//! ([`Triangle::resolve`]). Stepping and direct evaluation give the same
+//! bits, so bands equal the full frame.
 
 use crate::clip::ClipVertex;
 use crate::fmath;
