@@ -2,11 +2,9 @@
 //! the stages in order — vertex, clip, set-up, span, shade, target.
 
 use crate::clip::{ClipVertex, Clipped, clip_coded};
-use crate::setup::{
-    Bary2, Cull, Skip, Triangle, Viewport, WinVertex, bounds_unchecked, setup_unchecked, to_window,
-};
-use crate::span::{Interp, draw_row, rows};
-use crate::vertex::VertexStage;
+use crate::setup::{Cull, Skip, bounds_unchecked, setup_unchecked};
+use crate::span::{Interp, raster};
+use crate::vertex::{VertexStage, Viewport, WinVertex, to_window};
 use crate::{Framebuffer, Mat4, Mesh, Shader};
 
 /// Options of a draw call, fixed for all its triangles.
@@ -214,46 +212,4 @@ fn piece<S: Shader<N>, const N: usize, const DEPTH: bool>(
         }
         Err(skip) => stats.count(skip),
     }
-}
-
-/// Walks the rows of `tri` that lie in the band.
-pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool>(
-    fb: &mut Framebuffer<'_, S::Color>,
-    tri: &Triangle<N>,
-    shader: &S,
-    interp: Interp,
-) -> u32 {
-    let y0 = fb.y0() as i32;
-    let y1 = y0 + fb.rows() as i32 - 1;
-    let mut written = 0;
-    // Barycentric numerators at the first pixel of the previous row drawn.
-    let mut at: Option<(i32, i32, Bary2)> = None;
-    for (py, xl, xr) in rows(tri, y0, y1) {
-        let start = match at {
-            // `py - py0` rows down and `xl - px0` pixels across: exact steps.
-            Some((px0, py0, p)) => {
-                let (dx, dy) = (i64::from(xl - px0), i64::from(py - py0));
-                let mv = |v: i64, f: &crate::setup::BaryFn| {
-                    v.wrapping_add(f.a.wrapping_mul(dx))
-                        .wrapping_add(f.b.wrapping_mul(dy))
-                };
-                [mv(p[0], &tri.bary[0]), mv(p[1], &tri.bary[1])]
-            }
-            None => tri.bary_at(xl, py),
-        };
-        at = Some((xl, py, start));
-        let Some((row, depth)) = fb.row_mut((py - y0) as usize) else {
-            continue;
-        };
-        let (a, b) = (xl as usize, xr as usize + 1);
-        let Some(pixels) = row.get_mut(a..b) else {
-            continue;
-        };
-        let depth: &mut [u16] = match depth {
-            Some(d) if DEPTH => d.get_mut(a..b).unwrap_or_default(),
-            _ => &mut [],
-        };
-        written += draw_row::<S, N, DEPTH>(tri, shader, interp, &start, pixels, depth);
-    }
-    written
 }

@@ -1,6 +1,6 @@
-//! Per-triangle set-up: divide, map to the window, snap to 1/256 pixel, cull,
-//! and build the exact integer edge functions and the attribute weights that
-//! the span stage steps. Everything that is fixed for a triangle is decided
+//! Per-triangle set-up: from snapped window vertices ([`WinVertex`], made by
+//! the vertex stage), cull and build the exact integer edge functions and
+//! the attribute weights that the span stage steps. Everything that is fixed for a triangle is decided
 //! here, once, so the inner loops stay small.
 //!
 //! Edge functions are exact `i64` integers over snapped coordinates, with
@@ -15,18 +15,17 @@
 //! ([`Triangle::resolve`]). Stepping and direct evaluation give the same
 //! bits, so bands equal the full frame.
 
-use crate::clip::ClipVertex;
-use crate::fmath;
 use crate::formats::{
-    ATTR_BITS, ATTR_ONE, AttrCoord, BARY_BITS, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, DepthQ,
-    PERSP_BITS, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, Subpixel, recip_norm,
+    ATTR_BITS, ATTR_ONE, BARY_BITS, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS, Recip,
+    SUBPIXEL_BITS, SUBPIXEL_ONE, recip_norm,
 };
+use crate::vertex::{Viewport, WinVertex};
 
 /// Largest window coordinate (in [`Subpixel`] units) the set-up accepts.
 /// The clip stage's guard band keeps every vertex well inside it.
 pub const SUBPIXEL_LIMIT: i32 = 1 << 23;
 
-/// Largest unsnapped window coordinate (in [`AttrCoord`] units, 2^14 px)
+/// Largest unsnapped window coordinate (in [`AttrCoord`](crate::formats::AttrCoord) units, 2^14 px)
 /// the set-up accepts; the guard band keeps every vertex inside it.
 pub const ATTR_FINE_LIMIT: i32 = 1 << 30;
 
@@ -38,77 +37,6 @@ pub enum Cull {
     None,
     /// Skip faces that are clockwise in OpenGL's y-up window (back faces).
     Back,
-}
-
-/// The screen as the set-up stage sees it.
-#[derive(Debug, Clone, Copy)]
-pub struct Viewport {
-    half_w: f32,
-    half_h: f32,
-    width: i32,
-    height: i32,
-}
-
-impl Viewport {
-    /// glViewport(0, 0, width, height), row 0 at the top.
-    pub fn new(width: usize, height: usize) -> Viewport {
-        Viewport {
-            half_w: width as f32 * 0.5,
-            half_h: height as f32 * 0.5,
-            width: width as i32,
-            height: height as i32,
-        }
-    }
-}
-
-/// A vertex after the divide: snapped window position (for coverage), the
-/// unsnapped one (for attributes), depth, `1/h` and varyings.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WinVertex<const N: usize> {
-    /// Window x, 24.8, snapped: coverage is decided on these.
-    pub x: Subpixel,
-    /// Window y (down), 24.8, snapped.
-    pub y: Subpixel,
-    /// Window x, 16.16, as computed (f32 converted exactly to 2^-16 px):
-    /// attributes are interpolated over these.
-    pub fx: AttrCoord,
-    /// Window y (down), 16.16, unsnapped.
-    pub fy: AttrCoord,
-    /// Depth in `u16` units, 16.8, in `0 ..= 65535 << 8`.
-    pub z: DepthQ,
-    /// `1/h`.
-    pub inv_h: f32,
-    /// Varyings.
-    pub var: [i32; N],
-}
-
-/// Divides, maps to the window and snaps; `None` if not finite or out of range.
-pub fn to_window<const N: usize>(v: &ClipVertex<N>, vp: &Viewport) -> Option<WinVertex<N>> {
-    let [x, y, z, h] = v.pos;
-    let inv_h = 1.0 / h;
-    let xw = (x * inv_h + 1.0) * vp.half_w;
-    let yw = (1.0 - y * inv_h) * vp.half_h;
-    let zw = (z * inv_h + 1.0) * 0.5;
-    let lim = SUBPIXEL_LIMIT as f32;
-    let sx = fmath::floor(xw * SUBPIXEL_ONE as f32 + 0.5);
-    let sy = fmath::floor(yw * SUBPIXEL_ONE as f32 + 0.5);
-    if !(sx.abs() < lim && sy.abs() < lim && inv_h.is_finite() && inv_h > 0.0 && zw.is_finite()) {
-        return None;
-    }
-    let zmax = (65535 << DEPTH_FRAC_BITS) as f32;
-    let zq = fmath::floor(zw * zmax + 0.5).clamp(0.0, zmax);
-    // |xw| < 2^15 px here, so xw 2^16 < 2^31; scaling by a power of two is
-    // exact, and f32 values past 2^23 are already whole.
-    let fine = ATTR_ONE as f32;
-    Some(WinVertex {
-        x: sx as i32,
-        y: sy as i32,
-        fx: fmath::floor(xw * fine + 0.5) as i32,
-        fy: fmath::floor(yw * fine + 0.5) as i32,
-        z: zq as i32,
-        inv_h,
-        var: v.var,
-    })
 }
 
 /// An edge function `E(px, py) = a px + b py + c` over pixel indices, whose

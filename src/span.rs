@@ -3,15 +3,15 @@
 //!
 //! Row bounds come from the edge functions by exact integer floor division,
 //! stepped row to row (no divide per row). Along a row the values are exact
-//! at the span's endpoints — every pixel ([`Interp::Perspective`]), every
-//! N-th pixel and the last ([`Interp::Span8`] ... [`Interp::Span32`]), or the
-//! two ends ([`Interp::Affine`]) — and linear in between. Every value depends
+//! at the span's endpoints — every pixel ([`Interp::Perspective`]), or every
+//! N-th pixel and the last ([`Interp::Span8`] ... [`Interp::Span32`], and
+//! [`Interp::Affine`] with equal `1/h`, every 32nd) — and linear in between. Every value depends
 //! only on the pixel and the triangle, never on where a band starts, so bands
 //! put together equal the full frame bit for bit.
 
-use crate::Shader;
 use crate::formats::{DEPTH_FINE_BITS, Step, step_from_fixed};
-use crate::setup::{Bary2, Edge, Sample, Triangle};
+use crate::setup::{Bary2, BaryFn, Edge, Sample, Triangle};
+use crate::{Framebuffer, Shader};
 
 /// How attributes are interpolated along a row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -155,6 +155,48 @@ pub fn rows<const N: usize>(
         }
         (lo <= hi).then_some((py, lo as i32, hi as i32))
     })
+}
+
+/// Walks the rows of `tri` that lie in the band.
+pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool>(
+    fb: &mut Framebuffer<'_, S::Color>,
+    tri: &Triangle<N>,
+    shader: &S,
+    interp: Interp,
+) -> u32 {
+    let y0 = fb.y0() as i32;
+    let y1 = y0 + fb.rows() as i32 - 1;
+    let mut written = 0;
+    // Barycentric numerators at the first pixel of the previous row drawn.
+    let mut at: Option<(i32, i32, Bary2)> = None;
+    for (py, xl, xr) in rows(tri, y0, y1) {
+        let start = match at {
+            // `py - py0` rows down and `xl - px0` pixels across: exact steps.
+            Some((px0, py0, p)) => {
+                let (dx, dy) = (i64::from(xl - px0), i64::from(py - py0));
+                let mv = |v: i64, f: &BaryFn| {
+                    v.wrapping_add(f.a.wrapping_mul(dx))
+                        .wrapping_add(f.b.wrapping_mul(dy))
+                };
+                [mv(p[0], &tri.bary[0]), mv(p[1], &tri.bary[1])]
+            }
+            None => tri.bary_at(xl, py),
+        };
+        at = Some((xl, py, start));
+        let Some((row, depth)) = fb.row_mut((py - y0) as usize) else {
+            continue;
+        };
+        let (a, b) = (xl as usize, xr as usize + 1);
+        let Some(pixels) = row.get_mut(a..b) else {
+            continue;
+        };
+        let depth: &mut [u16] = match depth {
+            Some(d) if DEPTH => d.get_mut(a..b).unwrap_or_default(),
+            _ => &mut [],
+        };
+        written += draw_row::<S, N, DEPTH>(tri, shader, interp, &start, pixels, depth);
+    }
+    written
 }
 
 /// `floor(2^32 / n)` for `n` in `2..32` (entry 0 and 1 unused).

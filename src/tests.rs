@@ -148,18 +148,18 @@ fn edges_through_pixel_centres_follow_top_left_rule() {
 
 #[test]
 fn snapping_rounds_to_nearest_256th() {
-    let vp = setup::Viewport::new(100, 100);
+    let vp = vertex::Viewport::new(100, 100);
     let v = clip::ClipVertex::<0> {
         pos: [0.00001, 0.0, 0.0, 1.0],
         var: [],
     };
-    let wv = setup::to_window(&v, &vp).unwrap();
+    let wv = vertex::to_window(&v, &vp).unwrap();
     assert_eq!((wv.x, wv.y), (50 * 256, 50 * 256));
     let v = clip::ClipVertex::<0> {
         pos: [-1.0 + 2.0 * (1.0 / 512.0 + 1e-5) / 100.0, 1.0, 0.0, 1.0],
         var: [],
     };
-    assert_eq!(setup::to_window(&v, &vp).unwrap().x, 1);
+    assert_eq!(vertex::to_window(&v, &vp).unwrap().x, 1);
 }
 
 #[test]
@@ -899,7 +899,8 @@ fn uv_sphere_close_up_is_watertight() {
 /// debug assertions).
 #[test]
 fn stage_functions_skip_what_the_vertex_stage_cannot_produce() {
-    use crate::setup::{ATTR_FINE_LIMIT, SUBPIXEL_LIMIT, Skip, Viewport, WinVertex, bounds, setup};
+    use crate::setup::{ATTR_FINE_LIMIT, SUBPIXEL_LIMIT, Skip, bounds, setup};
+    use crate::vertex::{Viewport, WinVertex};
     let vp = Viewport::new(64, 48);
     let v = |x: i32, y: i32, fx: i32, fy: i32, z: i32| WinVertex {
         x,
