@@ -21,7 +21,7 @@ use crate::formats::{
 };
 use crate::vertex::{Viewport, WinVertex};
 
-/// Largest window coordinate (in [`Subpixel`] units) the set-up accepts.
+/// Largest window coordinate (in [`Subpixel`](crate::formats::Subpixel) units) the set-up accepts.
 /// The clip stage's guard band keeps every vertex well inside it.
 pub const SUBPIXEL_LIMIT: i32 = 1 << 23;
 
