@@ -199,6 +199,12 @@ impl BaryFn {
 /// The barycentric numerators of corners 1 and 2 at one pixel.
 pub type Bary2 = [i64; 2];
 
+/// `p + d`, wrapping (exact whenever the result is near the triangle).
+#[inline(always)]
+pub fn bary_add(p: Bary2, d: Bary2) -> Bary2 {
+    [p[0].wrapping_add(d[0]), p[1].wrapping_add(d[1])]
+}
+
 /// A triangle ready for the span stage.
 ///
 /// Coverage comes from the snapped corners ([`Edge`]); attributes from the
@@ -400,11 +406,11 @@ pub(crate) fn setup_unchecked<const N: usize>(
     let half_unit = 1i64 << (DEPTH_FINE_BITS - 1);
     let zk = DEPTH_FINE_BITS - DEPTH_FRAC_BITS;
     let dz = [v1.z - v0.z, v2.z - v0.z];
-    // Depth's step per pixel: sum_k dz_k a_k / D, with a_k the weights'
-    // change per pixel (exact products; large only on slivers, saturated).
-    // a_k / D in 2^-30 through the reciprocal of D' (no division): a_k 2^up
-    // mant >> (shift + 32 + extra - 30), the 2^up folded into the shift
-    // (saturated on extreme slivers, whose rows are a pixel or two long).
+    // Depth's step per pixel: sum_k dz_k a_k / D, a_k the change of B_k per
+    // pixel, a_k / D in 2^-30 through the reciprocal of D' (no division):
+    // a_k 2^up mant >> (shift + 32 + extra - 30), the 2^up folded into the
+    // shift. Large only on slivers (whose rows are a pixel or two), where it
+    // saturates.
     let rs = (inv_area.shift + 32 + extra - BARY_BITS) as i32 - up as i32;
     let step = |f: &BaryFn| {
         let p = i128::from(f.a) * i128::from(inv_area.mant);

@@ -67,30 +67,46 @@ pub trait Shader<const N: usize> {
         z: DepthFine,
         dz: i32,
     ) {
-        // 32.32 accumulators (an `adds`/`adc` pair per step on a 32-bit
-        // core), starting half a unit up: each pixel gets the exact linear
-        // value rounded.
-        let mut acc = var.map(|v| (i64::from(v) << 32) + (1 << 31));
-        let value = |acc: &[i64; N]| acc.map(|a| (a >> 32) as i32);
-        if DEPTH {
-            let mut z = z;
-            for (p, d) in pixels.iter_mut().zip(depth.iter_mut()) {
-                let zz = (z >> DEPTH_FINE_BITS) as u16;
-                if zz < *d {
-                    *d = zz;
-                    *p = self.shade(&value(&acc));
-                }
-                for k in 0..N {
-                    acc[k] = acc[k].wrapping_add(step[k]);
-                }
-                z = z.wrapping_add(dz as u32);
+        shade_span_each::<Self, N, DEPTH>(self, pixels, depth, var, step, z, dz);
+    }
+}
+
+/// The provided loop of [`Shader::shade_span`]: [`Shader::shade`] per pixel.
+/// A material whose own loop covers only some of its tables calls this for
+/// the rest.
+#[inline(always)]
+pub(crate) fn shade_span_each<S: Shader<N> + ?Sized, const N: usize, const DEPTH: bool>(
+    shader: &S,
+    pixels: &mut [S::Color],
+    depth: &mut [u16],
+    var: [i32; N],
+    step: [Step; N],
+    z: DepthFine,
+    dz: i32,
+) {
+    // 32.32 accumulators (an `adds`/`adc` pair per step on a 32-bit
+    // core), starting half a unit up: each pixel gets the exact linear
+    // value rounded.
+    let mut acc = var.map(|v| (i64::from(v) << 32) + (1 << 31));
+    let value = |acc: &[i64; N]| acc.map(|a| (a >> 32) as i32);
+    if DEPTH {
+        let mut z = z;
+        for (p, d) in pixels.iter_mut().zip(depth.iter_mut()) {
+            let zz = (z >> DEPTH_FINE_BITS) as u16;
+            if zz < *d {
+                *d = zz;
+                *p = shader.shade(&value(&acc));
             }
-        } else {
-            for p in pixels.iter_mut() {
-                *p = self.shade(&value(&acc));
-                for k in 0..N {
-                    acc[k] = acc[k].wrapping_add(step[k]);
-                }
+            for k in 0..N {
+                acc[k] = acc[k].wrapping_add(step[k]);
+            }
+            z = z.wrapping_add(dz as u32);
+        }
+    } else {
+        for p in pixels.iter_mut() {
+            *p = shader.shade(&value(&acc));
+            for k in 0..N {
+                acc[k] = acc[k].wrapping_add(step[k]);
             }
         }
     }

@@ -5,12 +5,12 @@
 //! stepped row to row (no divide per row). Along a row the values are exact
 //! at the span's endpoints — every pixel ([`Interp::Perspective`]), or every
 //! N-th pixel and the last ([`Interp::Span8`] ... [`Interp::Span32`], and
-//! [`Interp::Affine`] with equal `1/h`, every 32nd) — and linear in between. Every value depends
-//! only on the pixel and the triangle, never on where a band starts, so bands
-//! put together equal the full frame bit for bit.
+//! [`Interp::Affine`] with equal `1/h`, every 32nd) — and linear in between.
+//! Every value depends only on the pixel and the triangle, never on where a
+//! band starts, so bands put together equal the full frame bit for bit.
 
 use crate::formats::{DEPTH_FINE_BITS, Step, step_from_fixed};
-use crate::setup::{Bary2, BaryFn, Edge, Sample, Triangle};
+use crate::setup::{Bary2, BaryFn, Edge, Sample, Triangle, bary_add};
 use crate::{Framebuffer, Shader};
 
 /// How attributes are interpolated along a row.
@@ -28,6 +28,22 @@ pub enum Interp {
     /// Exact perspective-correct interpolation at every pixel.
     #[default]
     Perspective,
+}
+
+impl Interp {
+    /// Every mode, from the exact to the notes' incorrect one.
+    ///
+    /// ```
+    /// assert_eq!(fixel::Interp::ALL.len(), 5);
+    /// assert_eq!(fixel::Interp::ALL[0], fixel::Interp::Perspective);
+    /// ```
+    pub const ALL: [Interp; 5] = [
+        Interp::Perspective,
+        Interp::Span8,
+        Interp::Span16,
+        Interp::Span32,
+        Interp::Affine,
+    ];
 }
 
 /// `floor(value / den)` as `value` steps by a constant each row: the quotient
@@ -274,10 +290,6 @@ fn per_pixel<S: Shader<N>, const N: usize, const DEPTH: bool>(
 ) {
     let mut p = *start;
     let d = tri.bary_step(1);
-    let add = |p: &mut Bary2| {
-        p[0] = p[0].wrapping_add(d[0]);
-        p[1] = p[1].wrapping_add(d[1]);
-    };
     if DEPTH {
         for (px, z) in pixels.iter_mut().zip(depth.iter_mut()) {
             let s = tri.resolve(&p);
@@ -286,12 +298,12 @@ fn per_pixel<S: Shader<N>, const N: usize, const DEPTH: bool>(
                 *z = sz;
                 *px = shader.shade(&s.var);
             }
-            add(&mut p);
+            p = bary_add(p, d);
         }
     } else {
         for px in pixels.iter_mut() {
             *px = shader.shade(&tri.resolve(&p).var);
-            add(&mut p);
+            p = bary_add(p, d);
         }
     }
 }
@@ -318,11 +330,10 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
         // A whole segment ends at the next one's first pixel; the last
         // (partial) one at the row's last pixel, `len - 1` steps away.
         let (b, n) = if start + seg < len_all {
-            p = [p[0].wrapping_add(d[0]), p[1].wrapping_add(d[1])];
+            p = bary_add(p, d);
             (tri.resolve(&p), 0)
         } else if len > 1 {
-            let e = tri.bary_step(len as i64 - 1);
-            p = [p[0].wrapping_add(e[0]), p[1].wrapping_add(e[1])];
+            p = bary_add(p, tri.bary_step(len as i64 - 1));
             (tri.resolve(&p), len - 1)
         } else {
             (a, 0)

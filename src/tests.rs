@@ -826,13 +826,7 @@ fn varyings_stay_within_their_corners() {
         ("grid", grid, grid_mvp),
         ("slivers", slivers, pixel_mvp(w, h)),
     ] {
-        for interp in [
-            Interp::Perspective,
-            Interp::Span8,
-            Interp::Span16,
-            Interp::Span32,
-            Interp::Affine,
-        ] {
+        for interp in Interp::ALL {
             let probe = RangeProbe {
                 range: Default::default(),
                 shaded: Default::default(),

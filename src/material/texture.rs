@@ -750,7 +750,8 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
 }
 
 /// The provided span loop of [`Shader::shade_span`] for [`Unfiltered`]
-/// (tables that are not power-of-two repeats).
+/// (tables that are not power-of-two repeats), out of line so that it does
+/// not crowd the fast loop's registers.
 #[inline(never)]
 fn nearest_span_general<C: Texel, const DEPTH: bool>(
     shader: &Unfiltered<'_, C>,
@@ -761,18 +762,7 @@ fn nearest_span_general<C: Texel, const DEPTH: bool>(
     z: DepthFine,
     dz: i32,
 ) {
-    struct Plain<'s, 'a, C>(&'s Unfiltered<'a, C>);
-    impl<C: Texel> Shader<2> for Plain<'_, '_, C> {
-        type Color = C;
-        fn triangle(&self, c: &[Corner; 3]) -> [[i32; 2]; 3] {
-            self.0.triangle(c)
-        }
-        #[inline(always)]
-        fn shade(&self, v: &[i32; 2]) -> C {
-            self.0.shade(v)
-        }
-    }
-    Plain(shader).shade_span::<DEPTH>(pixels, depth, var, step, z, dz);
+    crate::shader::shade_span_each::<_, 2, DEPTH>(shader, pixels, depth, var, step, z, dz);
 }
 
 /// Fractional bits of a modulation varying: 255 (full) is `1 << 15`.
