@@ -89,13 +89,7 @@ impl Scene {
 }
 
 /// The interpolation modes, in the order of the tables.
-pub const MODES: [Interp; 5] = [
-    Interp::Perspective,
-    Interp::Span8,
-    Interp::Span16,
-    Interp::Span32,
-    Interp::Affine,
-];
+pub const MODES: [Interp; 5] = Interp::ALL;
 
 /// Short name of a mode.
 pub fn mode_name(i: Interp) -> &'static str {

@@ -5,3 +5,4 @@ pub mod accuracy;
 pub mod core;
 pub mod metrics;
 pub mod reference;
+pub mod rng;

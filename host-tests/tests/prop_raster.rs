@@ -23,13 +23,7 @@ fn config(cases: u32) -> ProptestConfig {
     c
 }
 
-const MODES: [Interp; 5] = [
-    Interp::Perspective,
-    Interp::Span8,
-    Interp::Span16,
-    Interp::Span32,
-    Interp::Affine,
-];
+const MODES: [Interp; 5] = Interp::ALL;
 
 /// A coordinate: ordinary, huge, tiny or zero.
 fn coord() -> impl Strategy<Value = f32> {

@@ -61,7 +61,7 @@ use fixel::{
     Shader, Stats, VertexColor, draw, draw_binned,
 };
 
-/// splitmix64: small, fast, and the same sequence everywhere.
+/// splitmix64 ([`fixel_host_tests::rng::splitmix64`]) with the fuzzer's draws.
 #[derive(Clone)]
 struct Rng(u64);
 
@@ -72,11 +72,7 @@ impl Rng {
         r
     }
     fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
+        fixel_host_tests::rng::splitmix64(&mut self.0)
     }
     /// Uniform in `0..n` (`n > 0`).
     fn below(&mut self, n: u64) -> u64 {
@@ -148,13 +144,7 @@ const HUGE_SIZES: [usize; 7] = [
     usize::MAX / 2,
     100_000,
 ];
-const MODES: [Interp; 5] = [
-    Interp::Perspective,
-    Interp::Span8,
-    Interp::Span16,
-    Interp::Span32,
-    Interp::Affine,
-];
+const MODES: [Interp; 5] = Interp::ALL;
 /// Probe tolerance: a varying may leave the min/max of its corners by
 /// `range >> PROBE_REL` plus [`PROBE_ABS`] units (rounding of the
 /// fixed-point planes and of the perspective divide).
