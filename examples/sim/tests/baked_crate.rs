@@ -189,7 +189,7 @@ pub fn first() -> Option<fixel::pixelcolor::Rgb565> {\n\
 /// release in under a minute and under 1 GB of compiler memory. The
 /// dependencies are built first, so the time is the baked crate's own.
 #[test]
-#[ignore]
+#[ignore = "builds a crate for thumbv7em (tens of seconds); CI runs it with --ignored"]
 fn big_texture_builds_for_thumbv7em() {
     let dir = make_crate("baked-big", BIG);
     let target = ["--release", "--target", "thumbv7em-none-eabihf"];
