@@ -7,10 +7,11 @@
 //! walks only the triangles of the band being drawn. The image is
 //! bit-identical to drawing every triangle.
 
+use crate::mode::{DepthMode, Interpolation};
 use crate::render::{DrawOptions, Stats, draw_triangles};
 use crate::setup::{Cull, bounds_unchecked};
 use crate::target::MAX_SCREEN;
-use crate::vertex::VertexStage;
+use crate::vertex::{CACHE, VertexCache, VertexStage};
 use crate::{Error, Framebuffer, Mat4, Mesh, Shader};
 
 /// Per-band triangle lists of one draw call, in caller-supplied storage,
@@ -53,11 +54,11 @@ impl<'s, const B: usize> Bins<'s, B> {
     /// the screen needs more than `B` bands, the mesh has more than 65536
     /// triangles, or `storage` cannot hold the lists ([`storage_len`]
     /// entries always can).
-    pub fn new(
+    pub fn new<I: Interpolation, D: DepthMode>(
         storage: &'s mut [u16],
         mesh: &Mesh<'_>,
         mvp: &Mat4,
-        opts: &DrawOptions,
+        opts: &DrawOptions<I, D>,
         width: usize,
         height: usize,
         band_rows: usize,
@@ -83,7 +84,8 @@ impl<'s, const B: usize> Bins<'s, B> {
                 capacity: 1 << 16,
             });
         }
-        let mut stage = VertexStage::new(mesh, mvp, width, height);
+        let mut cache = VertexCache::<CACHE>::new();
+        let mut stage = VertexStage::new(mesh, mvp, width, height, &mut cache);
         let mut counts = [0u32; B];
         for t in 0..mesh.len() {
             if let Some((b0, b1)) = band_range(&mut stage, mesh, t, opts.cull, height, band_rows) {
@@ -192,7 +194,7 @@ pub const fn bands(height: usize, band_rows: usize) -> usize {
 /// (outside one clip plane, culled, or covering no pixel row). Triangles
 /// that need clipping are conservatively given every band.
 fn band_range(
-    stage: &mut VertexStage<'_>,
+    stage: &mut VertexStage<'_, '_>,
     mesh: &Mesh<'_>,
     t: usize,
     cull: Cull,
@@ -225,25 +227,27 @@ fn band_range(
 /// Draws the triangles of `bins` that touch the band `fb` covers. A band
 /// that does not line up with the bins' bands falls back to every triangle,
 /// so the result is always the same as [`draw`](crate::draw).
-pub fn draw_binned<S, const N: usize, const B: usize>(
+pub fn draw_binned<S, const N: usize, const B: usize, I: Interpolation, D: DepthMode>(
     fb: &mut Framebuffer<'_, S::Color>,
     mesh: &Mesh<'_>,
     mvp: &Mat4,
     shader: &S,
-    opts: &DrawOptions,
+    opts: &DrawOptions<I, D>,
     bins: &Bins<'_, B>,
 ) -> Stats
 where
     S: Shader<N>,
 {
+    let mut cache = VertexCache::<CACHE>::new();
     let (y0, rows) = (fb.y0(), fb.rows());
     let aligned = y0 % bins.band_rows == 0 && rows <= bins.band_rows;
     if !aligned {
-        return draw_triangles(fb, mesh, mvp, shader, opts, 0..mesh.len());
+        return draw_triangles(fb, &mut cache, mesh, mvp, shader, opts, 0..mesh.len());
     }
     let list = bins.band(y0 / bins.band_rows);
     draw_triangles(
         fb,
+        &mut cache,
         mesh,
         mvp,
         shader,

@@ -34,9 +34,9 @@ pub struct Planes([[f32; 4]; 6]);
 
 impl Planes {
     /// The near, far and guard-band planes of a `width x height` screen.
-    pub fn new(width: usize, height: usize) -> Planes {
-        let gx = 1.0 + 2.0 * GUARD_PX / width.max(1) as f32;
-        let gy = 1.0 + 2.0 * GUARD_PX / height.max(1) as f32;
+    pub const fn new(width: usize, height: usize) -> Planes {
+        let gx = 1.0 + 2.0 * GUARD_PX / (if width > 1 { width } else { 1 }) as f32;
+        let gy = 1.0 + 2.0 * GUARD_PX / (if height > 1 { height } else { 1 }) as f32;
         Planes([
             [0.0, 0.0, 1.0, 1.0],
             [0.0, 0.0, -1.0, 1.0],
@@ -97,30 +97,47 @@ pub fn clip_coded<const N: usize>(
     tri: &[ClipVertex<N>; 3],
     codes: [u8; 3],
 ) -> Clipped<N> {
-    if codes.contains(&NOT_FINITE) {
+    if codes.contains(&NOT_FINITE) || codes[0] & codes[1] & codes[2] != 0 {
         return Clipped::Outside;
     }
-    if codes[0] & codes[1] & codes[2] != 0 {
-        return Clipped::Outside;
-    }
-    let any = codes[0] | codes[1] | codes[2];
-    if any == 0 {
+    if codes[0] | codes[1] | codes[2] == 0 {
         return Clipped::Inside;
     }
-    let mut poly: Polygon<N> = Vec::new();
+    let mut poly = Vec::new();
     for v in tri {
         let _ = poly.push(*v);
     }
+    if clip_into(planes, codes, &mut poly) {
+        Clipped::Polygon(poly)
+    } else {
+        Clipped::Outside
+    }
+}
+
+/// [`clip_coded`] in place, for the triangle in `poly` (its corners'
+/// outcodes `codes`) with a corner outside some plane: false when nothing
+/// is left. Out of line: its polygon buffer lives on the stack only while
+/// it runs.
+#[inline(never)]
+pub(crate) fn clip_into<const N: usize>(
+    planes: &Planes,
+    codes: [u8; 3],
+    out: &mut Polygon<N>,
+) -> bool {
+    if codes.contains(&NOT_FINITE) || codes[0] & codes[1] & codes[2] != 0 {
+        return false;
+    }
+    let any = codes[0] | codes[1] | codes[2];
     for plane in 0..6 {
         if any & (1 << plane) == 0 {
             continue;
         }
-        poly = clip_polygon(planes, plane, &poly);
-        if poly.len() < 3 {
-            return Clipped::Outside;
+        *out = clip_polygon(planes, plane, out);
+        if out.len() < 3 {
+            return false;
         }
     }
-    Clipped::Polygon(poly)
+    true
 }
 
 /// One Sutherland-Hodgman pass.

@@ -39,7 +39,7 @@
 //! let mut depth = [0u16; 320 * 240]; // optional
 //! let mut fb = Framebuffer::new(&mut pixels, 320, 240, 320)?.with_depth(&mut depth)?;
 //! fb.clear(Rgb565::BLACK);
-//! let opts = DrawOptions { interp: Interp::Span16, cull: Cull::Back };
+//! let opts = DrawOptions::new(Interp::Span16, Cull::Back);
 //! let mvp = camera.view_projection().mul(&Mat4::rotate_y(0.5));
 //! let stats = draw(&mut fb, &cube.mesh()?, &mvp, &shader, &opts);
 //! assert!(stats.pixels > 10_000);
@@ -56,6 +56,7 @@ pub mod fmath;
 pub mod formats;
 pub mod material;
 pub mod mesh;
+pub mod mode;
 pub mod render;
 pub mod setup;
 pub mod shader;
@@ -71,7 +72,7 @@ pub use builder::MeshBuf;
 pub use camera::{Camera, Mat4};
 pub use error::Error;
 pub use mesh::{Corner, Mesh, MeshTriangle};
-pub use render::{DrawOptions, Stats, draw};
+pub use render::{DrawOptions, Stats, draw, draw_cached};
 pub use setup::Cull;
 pub use shader::{Flat, Shader, VertexColor};
 pub use span::Interp;

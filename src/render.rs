@@ -1,19 +1,53 @@
 //! Draw calls: a mesh, a transform and a shader into a framebuffer, through
 //! the stages in order — vertex, clip, set-up, span, shade, target.
 
-use crate::clip::{ClipVertex, Clipped, clip_coded};
-use crate::setup::{Cull, Skip, bounds_unchecked, setup_unchecked};
+use crate::clip::{ClipVertex, Polygon, clip_into};
+use crate::mesh::MeshTriangle;
+use crate::mode::{AnyDepth, DepthMode, Interpolation};
+use crate::setup::{Bounds, Cull, Skip, bounds_unchecked, setup_unchecked};
 use crate::span::{Interp, raster};
-use crate::vertex::{VertexStage, Viewport, WinVertex, to_window};
+use crate::vertex::{CACHE, VertexCache, VertexStage, WinVertex, to_window};
 use crate::{Framebuffer, Mat4, Mesh, Shader};
 
-/// Options of a draw call, fixed for all its triangles.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct DrawOptions {
+/// Options of a draw call, fixed for all its triangles. `I` and `D` choose
+/// the interpolation and the depth test at run time ([`Interp`],
+/// [`AnyDepth`], the default) or by type ([`crate::mode`]'s markers, so that
+/// only the chosen path is linked).
+///
+/// ```
+/// use fixel::mode::{DepthTest, Span16};
+/// use fixel::{Cull, DrawOptions, Interp};
+/// let runtime = DrawOptions::new(Interp::Span16, Cull::Back);
+/// let fixed = DrawOptions { interp: Span16, cull: Cull::Back, depth: DepthTest };
+/// assert_eq!(runtime.cull, fixed.cull);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DrawOptions<I = Interp, D = AnyDepth> {
     /// How attributes are interpolated.
-    pub interp: Interp,
+    pub interp: I,
     /// Which faces to skip.
     pub cull: Cull,
+    /// Whether depth is tested and written.
+    pub depth: D,
+}
+
+/// Per-pixel perspective, no culling, depth whenever there is a buffer.
+impl Default for DrawOptions {
+    fn default() -> Self {
+        DrawOptions::new(Interp::Perspective, Cull::None)
+    }
+}
+
+impl DrawOptions {
+    /// Options chosen at run time: `interp`, `cull`, and the depth test
+    /// whenever the framebuffer has a depth buffer.
+    pub const fn new(interp: Interp, cull: Cull) -> Self {
+        DrawOptions {
+            interp,
+            cull,
+            depth: AnyDepth,
+        }
+    }
 }
 
 /// What a draw call did, for callers who want to know. Counters are `u64`
@@ -61,7 +95,9 @@ impl core::ops::AddAssign for Stats {
 
 /// Draws `mesh` transformed by `mvp` (projection * view * model) with
 /// `shader` into `fb`. Cannot fail: input that cannot be drawn is skipped
-/// and counted in the returned [`Stats`].
+/// and counted in the returned [`Stats`]. Keeps a post-transform cache of
+/// [`CACHE`] entries on its stack (2,304 bytes); [`draw_cached`] takes one
+/// the caller owns instead.
 ///
 /// ```
 /// use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
@@ -78,138 +114,225 @@ impl core::ops::AddAssign for Stats {
 /// assert!(stats.pixels > 100);
 /// assert_eq!(fb.pixel(16, 16), Some(Rgb565::RED));
 /// ```
-pub fn draw<S, const N: usize>(
+pub fn draw<S, const N: usize, I: Interpolation, D: DepthMode>(
     fb: &mut Framebuffer<'_, S::Color>,
     mesh: &Mesh<'_>,
     mvp: &Mat4,
     shader: &S,
-    opts: &DrawOptions,
+    opts: &DrawOptions<I, D>,
 ) -> Stats
 where
     S: Shader<N>,
 {
-    draw_triangles(fb, mesh, mvp, shader, opts, 0..mesh.len())
+    let mut cache = VertexCache::<CACHE>::new();
+    draw_triangles(fb, &mut cache, mesh, mvp, shader, opts, 0..mesh.len())
 }
 
-/// Draws the listed triangles of `mesh`, in order.
-pub(crate) fn draw_triangles<S: Shader<N>, const N: usize>(
+/// [`draw`] with the caller's post-transform cache, for small stacks: the
+/// cache can live in a `static` or in the caller's state, and its size
+/// `K` is the caller's choice (fewer entries transform shared vertices
+/// more than once; the bits drawn are the same).
+///
+/// ```
+/// use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
+/// use fixel::mode::{DepthTest, Span16};
+/// use fixel::vertex::VertexCache;
+/// use fixel::{Camera, Cull, DrawOptions, Flat, Framebuffer, MeshBuf, draw_cached};
+///
+/// let cube = MeshBuf::<24, 12>::cube().unwrap();
+/// let mvp = Camera::look_at_perspective([2.0, 2.0, 4.0], [0.0; 3], [0.0, 1.0, 0.0], 60.0, 1.0, 0.5, 20.0)
+///     .unwrap()
+///     .view_projection();
+/// let mut pixels = [Rgb565::BLACK; 64 * 64];
+/// let mut depth = [0u16; 64 * 64];
+/// let mut fb = Framebuffer::new(&mut pixels, 64, 64, 64).unwrap().with_depth(&mut depth).unwrap();
+/// fb.clear(Rgb565::BLACK);
+/// let mut cache = VertexCache::<32>::new();
+/// // Depth on and 16-pixel spans, fixed by type: no other path is linked.
+/// let opts = DrawOptions { interp: Span16, cull: Cull::Back, depth: DepthTest };
+/// let stats = draw_cached(&mut fb, &mut cache, &cube.mesh().unwrap(), &mvp, &Flat(Rgb565::RED), &opts);
+/// assert!(stats.pixels > 500);
+/// ```
+pub fn draw_cached<S, const N: usize, I: Interpolation, D: DepthMode, const K: usize>(
     fb: &mut Framebuffer<'_, S::Color>,
+    cache: &mut VertexCache<K>,
     mesh: &Mesh<'_>,
     mvp: &Mat4,
     shader: &S,
-    opts: &DrawOptions,
+    opts: &DrawOptions<I, D>,
+) -> Stats
+where
+    S: Shader<N>,
+{
+    draw_triangles(fb, cache, mesh, mvp, shader, opts, 0..mesh.len())
+}
+
+/// Draws the listed triangles of `mesh`, in order. Out of line, so that
+/// a caller's code holds a call, not the pipeline's entry.
+#[inline(never)]
+pub(crate) fn draw_triangles<S, const N: usize, I, D, const K: usize>(
+    fb: &mut Framebuffer<'_, S::Color>,
+    cache: &mut VertexCache<K>,
+    mesh: &Mesh<'_>,
+    mvp: &Mat4,
+    shader: &S,
+    opts: &DrawOptions<I, D>,
     triangles: impl Iterator<Item = usize>,
-) -> Stats {
-    if fb.has_depth() {
-        draw_mesh::<S, N, true>(fb, mesh, mvp, shader, opts, triangles)
-    } else {
-        draw_mesh::<S, N, false>(fb, mesh, mvp, shader, opts, triangles)
+) -> Stats
+where
+    S: Shader<N>,
+    I: Interpolation,
+    D: DepthMode,
+{
+    let opts = DrawOptions {
+        interp: opts.interp,
+        cull: opts.cull,
+        depth: (),
+    };
+    match D::FIXED {
+        Some(true) if !fb.has_depth() => Stats::default(),
+        Some(true) => draw_mesh::<S, N, I, true, K>(fb, cache, mesh, mvp, shader, &opts, triangles),
+        Some(false) => {
+            draw_mesh::<S, N, I, false, K>(fb, cache, mesh, mvp, shader, &opts, triangles)
+        }
+        None if fb.has_depth() => {
+            draw_mesh::<S, N, I, true, K>(fb, cache, mesh, mvp, shader, &opts, triangles)
+        }
+        None => draw_mesh::<S, N, I, false, K>(fb, cache, mesh, mvp, shader, &opts, triangles),
     }
 }
 
-fn draw_mesh<S: Shader<N>, const N: usize, const DEPTH: bool>(
+/// The band's rows, as set-up wants them.
+fn band_of<C: embedded_graphics_core::pixelcolor::PixelColor>(
+    fb: &Framebuffer<'_, C>,
+) -> (i32, i32) {
+    (fb.y0() as i32, (fb.y0() + fb.rows()) as i32 - 1)
+}
+
+/// The per-triangle loop. Out of line: its code is shared by every caller
+/// of one shader and mode, and its frame stays small.
+#[inline(never)]
+fn draw_mesh<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool, const K: usize>(
     fb: &mut Framebuffer<'_, S::Color>,
+    cache: &mut VertexCache<K>,
     mesh: &Mesh<'_>,
     mvp: &Mat4,
     shader: &S,
-    opts: &DrawOptions,
+    opts: &DrawOptions<I, ()>,
     triangles: impl Iterator<Item = usize>,
 ) -> Stats {
-    let mut stage = VertexStage::new(mesh, mvp, fb.width(), fb.screen_height());
+    let mut stage = VertexStage::new(mesh, mvp, fb.width(), fb.screen_height(), cache);
     let vp = *stage.viewport();
-    let planes = *stage.planes();
+    let band = band_of(fb);
     let mut stats = Stats::default();
     for ti in triangles {
         let Some(t) = mesh.triangle(ti) else { continue };
         stats.triangles += 1;
-        let tv = t.indices().map(|i| stage.get(i));
+        let idx = t.indices();
+        let tv = idx.map(|i| stage.get(i));
         let codes = tv.map(|v| v.code);
         if codes[0] & codes[1] & codes[2] != 0 {
             stats.clipped_away += 1;
             continue;
         }
-        let all_inside = tv.map(|v| v.win);
-        if let [Some(a), Some(b), Some(c)] = all_inside {
-            // Skip culled, empty and off-band triangles before any varying is made.
-            let band = (fb.y0() as i32, (fb.y0() + fb.rows()) as i32 - 1);
-            if let Err(skip) =
-                bounds_unchecked([(a.x, a.y), (b.x, b.y), (c.x, c.y)], opts.cull, &vp, band)
-            {
-                stats.count(skip);
-                continue;
-            }
-        }
+        let [Some(a), Some(b), Some(c)] = tv.map(|v| v.win) else {
+            clipped::<S, N, I, DEPTH, K>(fb, &stage, &t, codes, shader, opts, &mut stats);
+            continue;
+        };
+        // Skip culled, empty and off-band triangles before any varying is made.
+        let bounds =
+            match bounds_unchecked([(a.x, a.y), (b.x, b.y), (c.x, c.y)], opts.cull, &vp, band) {
+                Ok(bounds) => bounds,
+                Err(skip) => {
+                    stats.count(skip);
+                    continue;
+                }
+            };
         let var = if N == 0 {
             [[0; N]; 3]
         } else {
             shader.triangle(&t.corners())
         };
-        if let [Some(a), Some(b), Some(c)] = all_inside {
-            let with = |v: WinVertex<0>, var: [i32; N]| WinVertex {
-                x: v.x,
-                y: v.y,
-                fx: v.fx,
-                fy: v.fy,
-                z: v.z,
-                inv_h: v.inv_h,
-                var,
-            };
-            let (a, b, c) = (with(a, var[0]), with(b, var[1]), with(c, var[2]));
-            piece::<S, N, DEPTH>(fb, [&a, &b, &c], &vp, shader, opts, &mut stats);
-            continue;
-        }
-        let clip = [0, 1, 2].map(|k| ClipVertex {
-            pos: tv[k].pos,
-            var: var[k],
-        });
-        match clip_coded(&planes, &clip, codes) {
-            Clipped::Outside => stats.clipped_away += 1,
-            Clipped::Inside => stats.clipped_away += 1, // inside but not divisible: h is 0 or huge
-            Clipped::Polygon(poly) => {
-                let mut win: heapless::Vec<WinVertex<N>, 9> = heapless::Vec::new();
-                for v in &poly {
-                    match to_window(v, &vp) {
-                        Some(wv) => {
-                            let _ = win.push(wv);
-                        }
-                        None => break,
-                    }
-                }
-                if win.len() != poly.len() {
-                    stats.clipped_away += 1;
-                    continue;
-                }
-                // A fan from the first corner (windows(2) keeps it free of index checks).
-                if let Some((first, rest)) = win.split_first() {
-                    for pair in rest.windows(2) {
-                        if let [b, c] = pair {
-                            piece::<S, N, DEPTH>(fb, [first, b, c], &vp, shader, opts, &mut stats);
-                        }
-                    }
-                }
-            }
-        }
+        let (a, b, c) = (a.with(var[0]), b.with(var[1]), c.with(var[2]));
+        piece::<S, N, I, DEPTH>(fb, [&a, &b, &c], bounds, shader, opts, &mut stats);
     }
     stats
 }
 
-/// Sets up and rasterizes one triangle (or one piece of a clipped one).
-fn piece<S: Shader<N>, const N: usize, const DEPTH: bool>(
+/// A triangle with a corner outside the clip planes: clipped in
+/// homogeneous space, each piece divided and drawn as a fan. Out of line
+/// (and its buffers off the main loop's stack frame): few triangles need it.
+#[cold]
+#[inline(never)]
+fn clipped<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool, const K: usize>(
     fb: &mut Framebuffer<'_, S::Color>,
-    v: [&WinVertex<N>; 3],
-    vp: &Viewport,
+    stage: &VertexStage<'_, '_, K>,
+    t: &MeshTriangle<'_>,
+    codes: [u8; 3],
     shader: &S,
-    opts: &DrawOptions,
+    opts: &DrawOptions<I, ()>,
     stats: &mut Stats,
 ) {
-    let band = (fb.y0() as i32, (fb.y0() + fb.rows()) as i32 - 1);
-    match setup_unchecked(v, opts.cull, opts.interp != Interp::Affine, vp, band) {
-        Ok(tri) => {
-            stats.rasterized += 1;
-            // One piece covers at most 4096 x 4096 pixels: its u32 count is exact.
-            let covered = raster::<S, N, DEPTH>(fb, &tri, shader, opts.interp);
-            stats.pixels = stats.pixels.saturating_add(u64::from(covered));
-        }
-        Err(skip) => stats.count(skip),
+    let vp = *stage.viewport();
+    let var = if N == 0 {
+        [[0; N]; 3]
+    } else {
+        shader.triangle(&t.corners())
+    };
+    // (All corners inside but not divisible, h 0 or huge, also lands here
+    // with no outcode bit: nothing to draw.)
+    let mut poly = Polygon::new();
+    for (&i, var) in t.indices().iter().zip(var) {
+        let _ = poly.push(ClipVertex {
+            pos: stage.clip_pos(i),
+            var,
+        });
     }
+    if codes[0] | codes[1] | codes[2] == 0 || !clip_into(stage.planes(), codes, &mut poly) {
+        stats.clipped_away += 1;
+        return;
+    }
+    // Every corner must divide, or nothing is drawn; then a fan from the
+    // first corner, each corner divided again as it is reached (the same
+    // bits; no array of window vertices on the stack).
+    let win = |v: &ClipVertex<N>| to_window(v, &vp);
+    let (Some(first), true) = (
+        poly.first().and_then(win),
+        poly.iter().all(|v| win(v).is_some()),
+    ) else {
+        stats.clipped_away += 1;
+        return;
+    };
+    let band = band_of(fb);
+    let mut prev: Option<WinVertex<N>> = None;
+    for c in poly.iter().skip(1).filter_map(win) {
+        if let Some(b) = prev {
+            let p = [(first.x, first.y), (b.x, b.y), (c.x, c.y)];
+            match bounds_unchecked(p, opts.cull, &vp, band) {
+                Ok(bounds) => {
+                    piece::<S, N, I, DEPTH>(fb, [&first, &b, &c], bounds, shader, opts, stats)
+                }
+                Err(skip) => stats.count(skip),
+            }
+        }
+        prev = Some(c);
+    }
+}
+
+/// Sets up and rasterizes one triangle (or one piece of a clipped one)
+/// whose bounds passed.
+fn piece<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool>(
+    fb: &mut Framebuffer<'_, S::Color>,
+    v: [&WinVertex<N>; 3],
+    bounds: Bounds,
+    shader: &S,
+    opts: &DrawOptions<I, ()>,
+    stats: &mut Stats,
+) {
+    let interp = opts.interp;
+    let tri = setup_unchecked(v, bounds, interp.get() != Interp::Affine);
+    stats.rasterized += 1;
+    // One piece covers at most 4096 x 4096 pixels: its u32 count is exact.
+    let covered = raster::<S, N, DEPTH, I>(fb, &tri, shader, interp);
+    stats.pixels = stats.pixels.saturating_add(u64::from(covered));
 }

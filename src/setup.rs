@@ -119,7 +119,10 @@ pub fn bounds(
     bounds_unchecked(p, cull, vp, band)
 }
 
-/// [`bounds`] for positions the vertex stage made (within the subpixel range).
+/// [`bounds`] for positions the vertex stage made (within the subpixel
+/// range). Out of line: once per triangle, from the draw loop, the clipped
+/// path and binning.
+#[inline(never)]
 pub(crate) fn bounds_unchecked(
     p: [(i32, i32); 3],
     cull: Cull,
@@ -313,23 +316,23 @@ pub fn setup<const N: usize>(
     {
         return Err(Skip::Offscreen);
     }
-    setup_unchecked(v, cull, perspective, vp, band)
+    let b = bounds_unchecked([v[0], v[1], v[2]].map(|c| (c.x, c.y)), cull, vp, band)?;
+    Ok(setup_unchecked(v, b, perspective))
 }
 
-/// [`setup`] for vertices the vertex stage made (within the ranges it checks).
+/// [`setup`] for vertices the vertex stage made (within the ranges it
+/// checks), whose [`bounds`] the caller has found.
 pub(crate) fn setup_unchecked<const N: usize>(
     v: [&WinVertex<N>; 3],
-    cull: Cull,
+    b: Bounds,
     perspective: bool,
-    vp: &Viewport,
-    band: (i32, i32),
-) -> Result<Triangle<N>, Skip> {
+) -> Triangle<N> {
     let Bounds {
         area2,
         rows,
         cols,
         swap,
-    } = bounds_unchecked([v[0], v[1], v[2]].map(|c| (c.x, c.y)), cull, vp, band)?;
+    } = b;
     let [v0, mut v1, mut v2] = v;
     if swap {
         core::mem::swap(&mut v1, &mut v2);
@@ -423,7 +426,7 @@ pub(crate) fn setup_unchecked<const N: usize>(
     let (s1, s2) = (step(&f1), step(&f2));
     let dz_dx = ((mul_bary(dz[0].into(), s1) + mul_bary(dz[1].into(), s2)) << zk)
         .clamp(i128::from(i32::MIN), i128::from(i32::MAX)) as i32;
-    Ok(Triangle {
+    Triangle {
         edges,
         rows,
         cols,
@@ -440,7 +443,7 @@ pub(crate) fn setup_unchecked<const N: usize>(
         lo,
         hi,
         dz_dx,
-    })
+    }
 }
 
 impl<const N: usize> Triangle<N> {

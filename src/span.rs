@@ -10,6 +10,7 @@
 //! band starts, so bands put together equal the full frame bit for bit.
 
 use crate::formats::{DEPTH_FINE_BITS, Step, step_from_fixed};
+use crate::mode::Interpolation;
 use crate::setup::{Bary2, BaryFn, Edge, Sample, Triangle, bary_add};
 use crate::{Framebuffer, Shader};
 
@@ -174,11 +175,11 @@ pub fn rows<const N: usize>(
 }
 
 /// Walks the rows of `tri` that lie in the band.
-pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool>(
+pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpolation>(
     fb: &mut Framebuffer<'_, S::Color>,
     tri: &Triangle<N>,
     shader: &S,
-    interp: Interp,
+    interp: I,
 ) -> u32 {
     let y0 = fb.y0() as i32;
     let y1 = y0 + fb.rows() as i32 - 1;
@@ -210,7 +211,7 @@ pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool>(
             Some(d) if DEPTH => d.get_mut(a..b).unwrap_or_default(),
             _ => &mut [],
         };
-        written += draw_row::<S, N, DEPTH>(tri, shader, interp, &start, pixels, depth);
+        written += draw_row::<S, N, DEPTH, I>(tri, shader, interp, &start, pixels, depth);
     }
     written
 }
@@ -244,10 +245,10 @@ fn step(a: i32, b: i32, shift: u32, n: usize) -> Step {
 /// first pixel has barycentric numerators `start`. Returns the number of
 /// pixels rasterized (before the depth test): the span's length.
 #[inline]
-pub fn draw_row<S, const N: usize, const DEPTH: bool>(
+pub fn draw_row<S, const N: usize, const DEPTH: bool, I: Interpolation>(
     tri: &Triangle<N>,
     shader: &S,
-    interp: Interp,
+    interp: I,
     start: &Bary2,
     pixels: &mut [S::Color],
     depth: &mut [u16],
@@ -263,7 +264,7 @@ where
         fill::<S, N, DEPTH>(shader, pixels, depth, a, [0; N], tri.dz_dx);
         return n;
     }
-    let log2 = match interp {
+    let log2 = match interp.get() {
         Interp::Perspective => {
             per_pixel::<S, N, DEPTH>(tri, shader, start, pixels, depth);
             return n;
@@ -321,38 +322,44 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
 ) {
     let len_all = pixels.len();
     let seg = 1usize << log2;
-    let mut p = *start;
     let d = tri.bary_step(seg as i64);
-    let mut a: Sample<N> = tri.resolve(&p);
-    let mut start = 0usize;
-    while start < len_all {
-        let len = seg.min(len_all - start);
-        // A whole segment ends at the next one's first pixel; the last
-        // (partial) one at the row's last pixel, `len - 1` steps away.
-        let (b, n) = if start + seg < len_all {
-            p = bary_add(p, d);
-            (tri.resolve(&p), 0)
-        } else if len > 1 {
-            p = bary_add(p, tri.bary_step(len as i64 - 1));
-            (tri.resolve(&p), len - 1)
-        } else {
-            (a, 0)
-        };
-        let mut dv = [0; N];
-        for k in 0..N {
-            dv[k] = step(a.var[k], b.var[k], log2, n);
+    // Knot by knot: the row's first pixel, then each segment's end — the
+    // next one's first pixel for a whole segment, the row's last pixel for
+    // the last (partial) one. One `resolve` serves them all.
+    let mut p = *start;
+    let mut a = Sample { var: [0; N], z: 0 };
+    let (mut begin, mut len, mut n) = (0usize, 0usize, 0usize);
+    loop {
+        // (A one-pixel segment ends where it starts.)
+        let b = if len == 1 { a } else { tri.resolve(&p) };
+        if len > 0 {
+            let mut dv = [0; N];
+            for k in 0..N {
+                dv[k] = step(a.var[k], b.var[k], log2, n);
+            }
+            let end = begin + len;
+            let dd: &mut [u16] = if DEPTH {
+                depth.get_mut(begin..end).unwrap_or_default()
+            } else {
+                &mut []
+            };
+            if let Some(px) = pixels.get_mut(begin..end) {
+                fill::<S, N, DEPTH>(shader, px, dd, a, dv, tri.dz_dx);
+            }
+            begin = end;
         }
-        let end = start + len;
-        let d: &mut [u16] = if DEPTH {
-            depth.get_mut(start..end).unwrap_or_default()
-        } else {
-            &mut []
-        };
-        if let Some(p) = pixels.get_mut(start..end) {
-            fill::<S, N, DEPTH>(shader, p, d, a, dv, tri.dz_dx);
+        if begin >= len_all {
+            break;
         }
         a = b;
-        start = end;
+        len = seg.min(len_all - begin);
+        if begin + seg < len_all {
+            p = bary_add(p, d);
+            n = 0;
+        } else {
+            p = bary_add(p, tri.bary_step(len as i64 - 1));
+            n = len - 1;
+        }
     }
 }
 /// The hot loop: the shader's span loop ([`Shader::shade_span`]).

@@ -343,10 +343,7 @@ fn bands_equal_full_frame_for_every_interpolation() {
         Interp::Span32,
         Interp::Perspective,
     ] {
-        let opts = DrawOptions {
-            interp,
-            cull: Cull::None,
-        };
+        let opts = DrawOptions::new(interp, Cull::None);
         let mut full = vec![Rgb888::BLACK; w * h];
         let mut fd = vec![0u16; w * h];
         let mut fb = Framebuffer::new(&mut full, w, h, w)
@@ -443,10 +440,7 @@ fn perspective_is_exact_where_affine_is_not() {
             &mesh,
             &mvp,
             &VertexColor::<Rgb888>::new(),
-            &DrawOptions {
-                interp,
-                cull: Cull::None,
-            },
+            &DrawOptions::new(interp, Cull::None),
         );
         (0..h).map(|y| px[y * w + 32].r()).collect::<Vec<u8>>()
     };
@@ -624,10 +618,7 @@ fn binned_bands_equal_full_frame() {
         ([0.0, 0.0, 0.9], Cull::Back),
     ] {
         let mvp = camera(eye, [0.0, 0.0, 0.0], 0.1, 20.0, w, h);
-        let opts = DrawOptions {
-            interp: Interp::Span8,
-            cull,
-        };
+        let opts = DrawOptions::new(Interp::Span8, cull);
         let mut full = vec![Rgb888::BLACK; w * h];
         let mut fd = vec![0u16; w * h];
         let mut fb = Framebuffer::new(&mut full, w, h, w)
@@ -699,10 +690,7 @@ fn culling_back_faces_of_closed_builder_meshes_changes_nothing() {
             .with_depth(&mut depth)
             .unwrap();
         fb.clear(Rgb888::BLACK);
-        let opts = DrawOptions {
-            interp: Interp::Perspective,
-            cull,
-        };
+        let opts = DrawOptions::new(Interp::Perspective, cull);
         let stats = draw(&mut fb, mesh, mvp, &UvProbe, &opts);
         (px, depth, stats)
     };
@@ -834,10 +822,7 @@ fn varyings_stay_within_their_corners() {
             };
             let mut px = vec![Rgb888::BLACK; w * h];
             let mut fb = Framebuffer::new(&mut px, w, h, w).unwrap();
-            let opts = DrawOptions {
-                interp,
-                cull: Cull::None,
-            };
+            let opts = DrawOptions::new(interp, Cull::None);
             draw(&mut fb, &mesh, &mvp, &probe, &opts);
             assert!(
                 probe.shaded.get() > 100,

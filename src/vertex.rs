@@ -20,7 +20,7 @@ pub struct Viewport {
 
 impl Viewport {
     /// glViewport(0, 0, width, height), row 0 at the top.
-    pub fn new(width: usize, height: usize) -> Viewport {
+    pub const fn new(width: usize, height: usize) -> Viewport {
         Viewport {
             half_w: width as f32 * 0.5,
             half_h: height as f32 * 0.5,
@@ -51,108 +51,212 @@ pub struct WinVertex<const N: usize> {
     pub var: [i32; N],
 }
 
+impl WinVertex<0> {
+    /// The same vertex with varyings `var`.
+    #[inline(always)]
+    pub fn with<const N: usize>(self, var: [i32; N]) -> WinVertex<N> {
+        WinVertex {
+            x: self.x,
+            y: self.y,
+            fx: self.fx,
+            fy: self.fy,
+            z: self.z,
+            inv_h: self.inv_h,
+            var,
+        }
+    }
+}
+
 /// Divides, maps to the window and snaps; `None` if not finite or out of range.
+#[inline]
 pub fn to_window<const N: usize>(v: &ClipVertex<N>, vp: &Viewport) -> Option<WinVertex<N>> {
-    let [x, y, z, h] = v.pos;
+    window(&v.pos, vp).map(|w| w.with(v.var))
+}
+
+/// [`to_window`] of a position. Out of line: once per vertex, from the
+/// vertex stage and from clipping, for any number of varyings.
+#[inline(never)]
+fn window(pos: &[f32; 4], vp: &Viewport) -> Option<WinVertex<0>> {
+    let [x, y, z, h] = *pos;
     let inv_h = 1.0 / h;
     let xw = (x * inv_h + 1.0) * vp.half_w;
     let yw = (1.0 - y * inv_h) * vp.half_h;
     let zw = (z * inv_h + 1.0) * 0.5;
     let lim = SUBPIXEL_LIMIT as f32;
-    let sx = fmath::floor(xw * SUBPIXEL_ONE as f32 + 0.5);
-    let sy = fmath::floor(yw * SUBPIXEL_ONE as f32 + 0.5);
+    let sx = floor(xw * SUBPIXEL_ONE as f32 + 0.5);
+    let sy = floor(yw * SUBPIXEL_ONE as f32 + 0.5);
     if !(sx.abs() < lim && sy.abs() < lim && inv_h.is_finite() && inv_h > 0.0 && zw.is_finite()) {
         return None;
     }
     let zmax = (65535 << DEPTH_FRAC_BITS) as f32;
-    let zq = fmath::floor(zw * zmax + 0.5).clamp(0.0, zmax);
+    let zq = floor(zw * zmax + 0.5).clamp(0.0, zmax);
     // |xw| < 2^15 px here, so xw 2^16 < 2^31; scaling by a power of two is
     // exact, and f32 values past 2^23 are already whole.
     let fine = ATTR_ONE as f32;
     Some(WinVertex {
         x: sx as i32,
         y: sy as i32,
-        fx: fmath::floor(xw * fine + 0.5) as i32,
-        fy: fmath::floor(yw * fine + 0.5) as i32,
+        fx: floor(xw * fine + 0.5) as i32,
+        fy: floor(yw * fine + 0.5) as i32,
         z: zq as i32,
         inv_h,
-        var: v.var,
+        var: [],
     })
 }
 
-/// Entries of the post-transform cache (direct-mapped by vertex index).
-/// Grid and sphere meshes reuse each vertex within about one row of
-/// triangles, so 64 entries catch most reuse; each entry is 36 bytes of stack.
+/// [`fmath::floor`] out of line: five per vertex, one copy.
+#[inline(never)]
+fn floor(x: f32) -> f32 {
+    fmath::floor(x)
+}
+
+/// Entries of the post-transform cache [`draw`](crate::draw) keeps on its
+/// stack: grid and sphere meshes reuse each vertex within about one row of
+/// triangles, so 64 entries (36 bytes each, 2,304 bytes) catch most reuse.
 pub const CACHE: usize = 64;
 
-/// A vertex after the vertex stage.
+/// A vertex after the vertex stage (its clip position is recomputed by
+/// [`VertexStage::clip_pos`] when clipping needs it).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Transformed {
-    /// Clip coordinates `(x, y, z, h)`.
-    pub pos: [f32; 4],
     /// Outcode ([`Planes::outcode`]).
     pub code: u8,
     /// Snapped window position, when the vertex is inside every plane.
     pub win: Option<WinVertex<0>>,
 }
 
-/// The vertex stage of one draw call.
-pub struct VertexStage<'m> {
-    positions: &'m [[f32; 3]],
+/// The post-transform cache of a draw call, direct-mapped by vertex index,
+/// in storage the caller owns: `K` entries of 36 bytes (`K` a power of two;
+/// another `K` fails to compile), and the draw's transform, viewport and
+/// clip planes (180 bytes), which then stay off the stack too. A draw
+/// resets it, so one cache serves any number of draws, one at a time.
+///
+/// ```
+/// use fixel::vertex::VertexCache;
+/// // 2,304 bytes of static RAM instead of stack, for `draw_cached`.
+/// static CACHE: std::sync::Mutex<VertexCache<64>> = std::sync::Mutex::new(VertexCache::new());
+/// assert_eq!(core::mem::size_of::<VertexCache<64>>(), 64 * 36 + 176);
+/// ```
+#[derive(Debug, Clone)]
+pub struct VertexCache<const K: usize = CACHE> {
     mvp: Mat4,
     vp: Viewport,
     planes: Planes,
-    tags: [u32; CACHE],
-    cache: [Transformed; CACHE],
+    tags: [u32; K],
+    entries: [Transformed; K],
 }
 
-impl<'m> VertexStage<'m> {
-    /// The stage for `mesh` under `mvp` on a `width x height` screen.
-    pub fn new(mesh: &Mesh<'m>, mvp: &Mat4, width: usize, height: usize) -> Self {
+impl<const K: usize> VertexCache<K> {
+    const POWER_OF_TWO: () = assert!(
+        K.is_power_of_two(),
+        "VertexCache size must be a power of two"
+    );
+
+    /// An empty cache.
+    pub const fn new() -> Self {
+        let () = Self::POWER_OF_TWO;
+        VertexCache {
+            mvp: Mat4::IDENTITY,
+            vp: Viewport::new(1, 1),
+            planes: Planes::new(1, 1),
+            tags: [u32::MAX; K],
+            entries: [Transformed { code: 0, win: None }; K],
+        }
+    }
+}
+
+impl<const K: usize> Default for VertexCache<K> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// The vertex stage of one draw call, over a caller's [`VertexCache`].
+pub struct VertexStage<'m, 'c, const K: usize = CACHE> {
+    positions: &'m [[f32; 3]],
+    cache: &'c mut VertexCache<K>,
+}
+
+impl<'m, 'c, const K: usize> VertexStage<'m, 'c, K> {
+    /// The stage for `mesh` under `mvp` on a `width x height` screen,
+    /// emptying `cache`.
+    ///
+    /// ```
+    /// use fixel::vertex::{VertexCache, VertexStage};
+    /// use fixel::{Mat4, Mesh};
+    /// let mesh = Mesh::new(&[[0.0, 0.0, 0.5], [100.0, 0.0, 0.5], [0.0, 1.0, 0.5]], &[[0, 1, 2]]).unwrap();
+    /// let mut cache = VertexCache::<16>::new();
+    /// let mut stage = VertexStage::new(&mesh, &Mat4::IDENTITY, 320, 240, &mut cache);
+    /// assert!(stage.get(0).win.is_some());
+    /// assert_eq!(stage.get(1).win, None); // outside the guard band
+    /// ```
+    pub fn new(
+        mesh: &Mesh<'m>,
+        mvp: &Mat4,
+        width: usize,
+        height: usize,
+        cache: &'c mut VertexCache<K>,
+    ) -> Self {
+        cache.tags.fill(u32::MAX);
+        cache.mvp = *mvp;
+        cache.vp = Viewport::new(width, height);
+        cache.planes = Planes::new(width, height);
         VertexStage {
             positions: mesh.positions(),
-            mvp: *mvp,
-            vp: Viewport::new(width, height),
-            planes: Planes::new(width, height),
-            tags: [u32::MAX; CACHE],
-            cache: [Transformed {
-                pos: [0.0; 4],
-                code: 0,
-                win: None,
-            }; CACHE],
+            cache,
         }
     }
 
     /// The viewport.
     pub fn viewport(&self) -> &Viewport {
-        &self.vp
+        &self.cache.vp
     }
 
     /// The clip planes.
     pub fn planes(&self) -> &Planes {
-        &self.planes
+        &self.cache.planes
+    }
+
+    /// Clip coordinates `(x, y, z, h)` of vertex `i` (computed anew: only
+    /// clipping needs them, and the same bits come out every time).
+    #[inline(never)]
+    pub fn clip_pos(&self, i: u16) -> [f32; 4] {
+        let p = self
+            .positions
+            .get(usize::from(i))
+            .copied()
+            .unwrap_or_default();
+        self.cache.mvp.transform(p)
     }
 
     /// Vertex `i`, transformed (from the cache when it is there).
     #[inline]
     pub fn get(&mut self, i: u16) -> Transformed {
-        let slot = usize::from(i) % CACHE;
-        if self.tags[slot] != u32::from(i) {
-            let p = self
-                .positions
-                .get(usize::from(i))
-                .copied()
-                .unwrap_or_default();
-            let pos = self.mvp.transform(p);
-            let code = self.planes.outcode(&pos);
-            let win = if code == 0 {
-                to_window(&ClipVertex { pos, var: [] }, &self.vp)
-            } else {
-                None
-            };
-            self.tags[slot] = u32::from(i);
-            self.cache[slot] = Transformed { pos, code, win };
+        let slot = usize::from(i) & (K - 1);
+        if self.cache.tags[slot] != u32::from(i) {
+            self.miss(i, slot);
         }
-        self.cache[slot]
+        self.cache.entries[slot]
+    }
+
+    /// Transforms vertex `i` into cache slot `slot`. Out of line: the
+    /// triangle loop looks up three vertices, and one copy of the transform
+    /// serves them all.
+    #[inline(never)]
+    fn miss(&mut self, i: u16, slot: usize) {
+        let pos = self.clip_pos(i);
+        let code = self.cache.planes.outcode(&pos);
+        let win = if code == 0 {
+            window(&pos, &self.cache.vp)
+        } else {
+            None
+        };
+        if let (Some(tag), Some(e)) = (
+            self.cache.tags.get_mut(slot),
+            self.cache.entries.get_mut(slot),
+        ) {
+            *tag = u32::from(i);
+            *e = Transformed { code, win };
+        }
     }
 }

@@ -201,10 +201,7 @@ where
 {
     let (w, h) = (g.width as usize, g.height as usize);
     let mesh = g.mesh();
-    let opts = DrawOptions {
-        interp,
-        cull: g.cull,
-    };
+    let opts = DrawOptions::new(interp, g.cull);
     let mut rgb = vec![CLEAR; w * h];
     let mut var = vec![Varyings::<N>(None); w * h];
     let mut stats = Stats::default();

@@ -470,10 +470,7 @@ fn one_row_bands_equal_full_frame() {
         Interp::Affine,
     ] {
         let full = render(&g, &sh, mode);
-        let opts = DrawOptions {
-            interp: mode,
-            cull: g.cull,
-        };
+        let opts = DrawOptions::new(mode, g.cull);
         let mesh = g.mesh();
         for y in 0..h {
             let mut row = vec![CLEAR; w];

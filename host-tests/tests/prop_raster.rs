@@ -101,7 +101,7 @@ proptest! {
                 fb = fb.with_depth(&mut dr[..w * rows]).unwrap();
                 fb.clear(sentinel);
             }
-            let opts = DrawOptions { interp: MODES[mode], cull: Cull::None };
+            let opts = DrawOptions::new(MODES[mode], Cull::None);
             draw(&mut fb, &mesh, &m, &Flat(Rgb888::RED), &opts);
         }
         for (i, c) in buf.iter().enumerate() {
@@ -195,7 +195,7 @@ proptest! {
         let tex: Vec<Rgb888> = t.iter().map(|c| Rgb888::new(c[0], c[1], c[2])).collect();
         let sh = Textured::<_, Bilinear, Rgb888>::new(Sampler::new(Texture::new(&tex, 4, 4).unwrap()));
         let (w, h) = (40usize, 30usize);
-        let opts = DrawOptions { interp: MODES[mode], cull: Cull::None };
+        let opts = DrawOptions::new(MODES[mode], Cull::None);
         let mut full = vec![Rgb888::BLACK; w * h];
         let mut fd = vec![0u16; w * h];
         {

@@ -87,10 +87,7 @@ fn sliver_varyings_stay_within_their_corners() {
         };
         let mut px = [Rgb565::BLACK; 1];
         let mut fb = Framebuffer::new(&mut px, 1, 1, 1).unwrap();
-        let opts = DrawOptions {
-            interp,
-            cull: Cull::None,
-        };
+        let opts = DrawOptions::new(interp, Cull::None);
         let stats = draw(&mut fb, &mesh, &mvp, &probe, &opts);
         assert_eq!(stats.pixels, 1, "{interp:?}: the sliver covers the pixel");
         worst.push((interp, probe.worst.get()));

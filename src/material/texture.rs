@@ -293,7 +293,9 @@ impl Axis {
     /// Texel-space varyings (20.12) of three coordinates in table units,
     /// given as 32.32 fixed point: reduced by a common multiple of the wrap's
     /// period (exactly, in integers), scaled by `n`, floored, then `shift`
-    /// (in 2^-12 texel) subtracted. Saturates past the `i32` range.
+    /// (in 2^-12 texel) subtracted. Saturates past the `i32` range. Out of
+    /// line: once per axis and triangle.
+    #[inline(never)]
     pub(crate) fn varyings(&self, q: [i64; 3], shift: i64) -> [i32; 3] {
         let min = q[0].min(q[1]).min(q[2]);
         let k = match self.wrap.period_log2() {
@@ -311,7 +313,7 @@ impl Axis {
 
 /// A coordinate in table units as 32.32 fixed point, rounded down (exact
 /// for `|x| < 2^31`; saturates past that, NaN is 0).
-#[inline]
+#[inline(never)]
 pub(crate) fn to_q32(x: f32) -> i64 {
     crate::fmath::floor_fixed(x, 32)
 }

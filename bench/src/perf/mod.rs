@@ -259,10 +259,7 @@ impl PerfScene {
         shader: &S,
         interp: Interp,
     ) -> Stats {
-        let opts = DrawOptions {
-            interp,
-            cull: Cull::Back,
-        };
+        let opts = DrawOptions::new(interp, Cull::Back);
         let mut stats = Stats::default();
         for d in &self.draws {
             stats += draw(fb, &d.mesh(), &d.mvp, shader, &opts);

@@ -16,7 +16,7 @@ use cortex_m_semihosting::{debug, hprintln};
 use embedded_graphics_core::pixelcolor::Rgb565;
 
 use fixel::Framebuffer;
-use fixel::vertex::VertexStage;
+use fixel::vertex::{VertexCache, VertexStage};
 use fixel_scenes::frame::{self, Scenes, Summary};
 
 const TIMER0: *mut u32 = 0x4000_0000 as *mut u32;
@@ -78,7 +78,8 @@ fn main() -> ! {
         if let (Ok(floor), Ok(sphere)) = (sf.floor.mesh(), sf.sphere.mesh()) {
             let mvp = sf.view_projection.mul(&sf.sphere_model);
             for (mesh, m) in [(floor, sf.view_projection), (sphere, mvp)] {
-                let mut stage = VertexStage::new(&mesh, &m, W, H);
+                let mut cache = VertexCache::<64>::new();
+                let mut stage = VertexStage::new(&mesh, &m, W, H, &mut cache);
                 for i in 0..mesh.positions().len() {
                     n += u32::from(stage.get(i as u16).win.is_some());
                 }

@@ -132,10 +132,7 @@ fn run() -> Result<(), ()> {
     )
     .map_err(|_| ())?;
     let shader = Unfiltered::new(Texture::new(&TEXELS, TEX, TEX).map_err(|_| ())?.into());
-    let opts = DrawOptions {
-        interp: Interp::Span16,
-        cull: Cull::Back,
-    };
+    let opts = DrawOptions::new(Interp::Span16, Cull::Back);
 
     // One band buffer and its depth: 320 x 16 x (2 + 2) bytes.
     let mut pixels = [Rgb565::BLACK; W * BAND];

@@ -93,10 +93,7 @@ impl SphereFloor {
     }
 
     fn options(interp: Interp) -> DrawOptions {
-        DrawOptions {
-            interp,
-            cull: Cull::Back,
-        }
+        DrawOptions::new(interp, Cull::Back)
     }
 
     /// Bins both meshes for bands of `band_rows` rows, in `storage` (about

@@ -157,10 +157,7 @@ fn camera(eye: [f32; 3], target: [f32; 3], fovy: f32, aspect: f32, far: f32) -> 
         .map_err(core_err("camera"))
 }
 
-const BACK: DrawOptions = DrawOptions {
-    interp: Interp::Perspective,
-    cull: Cull::Back,
-};
+const BACK: DrawOptions = DrawOptions::new(Interp::Perspective, Cull::Back);
 
 impl Assets {
     fn new() -> Result<Assets> {
@@ -378,10 +375,7 @@ impl Assets {
                 .into_iter()
                 .enumerate()
             {
-                let opts = DrawOptions {
-                    interp,
-                    cull: Cull::None,
-                };
+                let opts = DrawOptions::new(interp, Cull::None);
                 let mut target = display.translated(Point::new((k * half) as i32, 0));
                 stats += draw_frame(&mut target, &spec, |fb| {
                     draw(fb, &mesh, &vp, &shader, &opts)

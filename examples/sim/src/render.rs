@@ -183,13 +183,13 @@ where
     C: PixelColor + RgbColor + Into<Rgb888>,
     S: Shader<2, Color = C>,
 {
-    let opts = DrawOptions {
-        interp: a.interp.interp(),
-        cull: match a.cull {
+    let opts = DrawOptions::new(
+        a.interp.interp(),
+        match a.cull {
             CullArg::None => Cull::None,
             CullArg::Back => Cull::Back,
         },
-    };
+    );
     let spec = FrameSpec {
         width: a.width,
         height: a.height,

@@ -822,10 +822,7 @@ fn scene(r: &mut Rng) -> Result<Outcome, String> {
     let depth = r.chance(1, 2);
     let n_mvp = r.usize_in(1, 2);
     let mvps = (0..n_mvp).map(|_| random_mvp(r)).collect();
-    let opts = DrawOptions {
-        interp: r.pick(&MODES),
-        cull: r.pick(&[Cull::None, Cull::Back]),
-    };
+    let opts = DrawOptions::new(r.pick(&MODES), r.pick(&[Cull::None, Cull::Back]));
     let overlay = (0..r.usize_in(0, 3))
         .map(|_| {
             let a = random_rect(r, width, height);

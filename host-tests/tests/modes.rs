@@ -1,0 +1,150 @@
+//! Modes chosen by type (`fixel::mode`) and the caller's vertex cache
+//! (`draw_cached`) draw the same bits as the run-time options and `draw`;
+//! `DepthTest` without a depth buffer draws nothing, `NoDepth` leaves the
+//! depth buffer alone.
+
+use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
+use fixel::material::{Texture, Unfiltered};
+use fixel::mode::{Affine, AnyDepth, DepthMode, DepthTest, Interpolation, NoDepth, PerPixel};
+use fixel::mode::{Span8, Span16, Span32};
+use fixel::vertex::VertexCache;
+use fixel::{Camera, Cull, DrawOptions, Framebuffer, Interp, Mat4, MeshBuf, Stats, draw, draw_cached};
+
+const W: usize = 96;
+const H: usize = 72;
+
+fn texels() -> Vec<Rgb565> {
+    (0..64u32 * 64)
+        .map(|i| {
+            let (x, y) = (i % 64, i / 64);
+            Rgb565::new((x / 2) as u8, ((x ^ y) & 63) as u8, (y / 2) as u8)
+        })
+        .collect()
+}
+
+/// A unit sphere cut by a floor at y = -0.2 that reaches behind the camera
+/// (so the near plane clips it): every path (inside, clipped, culled) is
+/// taken, and depth decides which of the two shows where they cross.
+fn scene() -> (MeshBuf<289, 512>, MeshBuf<81, 128>, Mat4) {
+    let mut sphere = MeshBuf::new();
+    sphere.add_uv_sphere(16, 16, [2.0, 1.0]).unwrap();
+    let mut floor = MeshBuf::new();
+    floor
+        .add_grid(8, 8, [-20.0, -20.0], [20.0, 20.0], -0.2, [8.0, 8.0])
+        .unwrap();
+    let cam = Camera::look_at_perspective(
+        [0.5, 1.0, 2.2],
+        [0.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        70.0,
+        W as f32 / H as f32,
+        0.5,
+        60.0,
+    )
+    .unwrap();
+    (sphere, floor, cam.view_projection())
+}
+
+/// Pixels, depth (if any) and summed stats of the scene drawn by `f`.
+fn render(
+    with_depth: bool,
+    mut f: impl FnMut(&mut Framebuffer<'_, Rgb565>, &fixel::Mesh<'_>, &Mat4) -> Stats,
+) -> (Vec<Rgb565>, Vec<u16>, Stats) {
+    let (sphere, floor, mvp) = scene();
+    let mut px = vec![Rgb565::BLACK; W * H];
+    let mut depth = vec![0u16; W * H];
+    let mut stats = Stats::default();
+    {
+        let fb = Framebuffer::new(&mut px, W, H, W).unwrap();
+        let mut fb = if with_depth {
+            fb.with_depth(&mut depth).unwrap()
+        } else {
+            fb
+        };
+        fb.clear(Rgb565::BLACK);
+        for m in [floor.mesh().unwrap(), sphere.mesh().unwrap()] {
+            stats += f(&mut fb, &m, &mvp);
+        }
+    }
+    (px, depth, stats)
+}
+
+/// Typed interpolation `I` and depth `D` against the run-time options.
+fn same_as_runtime<I: Interpolation, D: DepthMode>(interp: I, depth: D, with_depth: bool) {
+    let tex = texels();
+    let shader = Unfiltered::new(Texture::new(&tex, 64, 64).unwrap().into());
+    let runtime = DrawOptions::new(interp.get(), Cull::Back);
+    let typed = DrawOptions {
+        interp,
+        cull: Cull::Back,
+        depth,
+    };
+    let a = render(with_depth, |fb, m, mvp| draw(fb, m, mvp, &shader, &runtime));
+    let mut cache = VertexCache::<8>::new();
+    let b = render(with_depth, |fb, m, mvp| {
+        draw_cached(fb, &mut cache, m, mvp, &shader, &typed)
+    });
+    assert!(a.2.pixels > 3000 && a.2.rasterized > 100, "{:?}", a.2);
+    assert!(a == b, "{:?} depth {with_depth}: {:?} vs {:?}", interp.get(), a.2, b.2);
+}
+
+#[test]
+fn typed_modes_and_a_small_cache_draw_the_same_bits() {
+    same_as_runtime(PerPixel, DepthTest, true);
+    same_as_runtime(Span8, DepthTest, true);
+    same_as_runtime(Span16, DepthTest, true);
+    same_as_runtime(Span32, AnyDepth, true);
+    same_as_runtime(Affine, DepthTest, true);
+    same_as_runtime(Span16, NoDepth, false);
+    same_as_runtime(Interp::Span16, AnyDepth, false);
+}
+
+#[test]
+fn the_scene_is_clipped_by_the_near_plane() {
+    // The comparisons above cover the clipped path only if there is one.
+    let (_, floor, mvp) = scene();
+    let mesh = floor.mesh().unwrap();
+    let near_cut = (0..mesh.len()).any(|t| {
+        let c = mesh.triangle(t).unwrap().corners();
+        let h = c.map(|c| mvp.transform(c.position)[3]);
+        h.iter().any(|&h| h < 0.5) && h.iter().any(|&h| h > 0.5)
+    });
+    assert!(near_cut);
+}
+
+#[test]
+fn depth_test_without_a_depth_buffer_draws_nothing() {
+    let tex = texels();
+    let shader = Unfiltered::new(Texture::new(&tex, 64, 64).unwrap().into());
+    let opts = DrawOptions {
+        interp: Span16,
+        cull: Cull::Back,
+        depth: DepthTest,
+    };
+    let (px, _, stats) = render(false, |fb, m, mvp| draw(fb, m, mvp, &shader, &opts));
+    assert!(stats == Stats::default(), "{stats:?}");
+    assert!(px.iter().all(|&c| c == Rgb565::BLACK));
+}
+
+#[test]
+fn no_depth_ignores_the_depth_buffer() {
+    let tex = texels();
+    let shader = Unfiltered::new(Texture::new(&tex, 64, 64).unwrap().into());
+    let typed = DrawOptions {
+        interp: Span16,
+        cull: Cull::Back,
+        depth: NoDepth,
+    };
+    // With a depth buffer attached, NoDepth draws what a draw without one
+    // draws (painter's order) and leaves the buffer cleared.
+    let (px, depth, stats) = render(true, |fb, m, mvp| draw(fb, m, mvp, &shader, &typed));
+    let plain = DrawOptions::new(Interp::Span16, Cull::Back);
+    let (px0, _, stats0) = render(false, |fb, m, mvp| draw(fb, m, mvp, &shader, &plain));
+    assert!(px == px0 && stats == stats0, "{stats:?} vs {stats0:?}");
+    assert!(depth.iter().all(|&d| d == fixel::target::DEPTH_FAR));
+    // And it differs from the depth-tested frame: below the floor, the
+    // sphere is hidden with depth and painted over the floor without.
+    let (px1, _, _) = render(true, |fb, m, mvp| draw(fb, m, mvp, &shader, &plain));
+    let differ = px.iter().zip(&px1).filter(|(a, b)| a != b).count();
+    assert!(differ > 50, "{differ} pixels differ");
+}
