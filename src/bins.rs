@@ -7,11 +7,12 @@
 //! walks only the triangles of the band being drawn. The image is
 //! bit-identical to drawing every triangle.
 
+use crate::clip::{ClipVertex, Polygon, clip_into};
 use crate::mode::{DepthMode, Interpolation};
 use crate::render::{DrawOptions, Stats, draw_triangles};
 use crate::setup::{Cull, bounds_unchecked};
 use crate::target::MAX_SCREEN;
-use crate::vertex::{CACHE, VertexCache, VertexStage};
+use crate::vertex::{CACHE, VertexCache, VertexStage, to_window};
 use crate::{Error, Framebuffer, Mat4, Mesh, Shader};
 
 /// Per-band triangle lists of one draw call, in caller-supplied storage,
@@ -191,8 +192,9 @@ pub const fn bands(height: usize, band_rows: usize) -> usize {
 }
 
 /// The bands a triangle may touch, or `None` if it surely draws nothing
-/// (outside one clip plane, culled, or covering no pixel row). Triangles
-/// that need clipping are conservatively given every band.
+/// (outside one clip plane, culled, or covering no pixel row). A triangle
+/// that needs clipping is clipped here as the draw will clip it, and given
+/// the bands of its pieces' rows.
 fn band_range(
     stage: &mut VertexStage<'_, '_>,
     mesh: &Mesh<'_>,
@@ -208,12 +210,16 @@ fn band_range(
         return None;
     }
     let last = height.div_ceil(band_rows) - 1;
-    let [Some(a), Some(b), Some(c)] = v.map(|v| v.win) else {
-        return Some((0, last));
-    };
     // The set-up's own test, on the whole screen: the same rows it will walk.
     let vp = *stage.viewport();
     let screen = (0, height as i32 - 1);
+    let [Some(a), Some(b), Some(c)] = v.map(|v| v.win) else {
+        let (first, last_row) = clipped_rows(stage, idx, codes, cull, screen)?;
+        return Some((
+            first as usize / band_rows,
+            (last_row as usize / band_rows).min(last),
+        ));
+    };
     let (first, last_row) =
         bounds_unchecked([(a.x, a.y), (b.x, b.y), (c.x, c.y)], cull, &vp, screen)
             .ok()?
@@ -222,6 +228,48 @@ fn band_range(
         first as usize / band_rows,
         (last_row as usize / band_rows).min(last),
     ))
+}
+
+/// The rows the pieces of a clipped triangle cover (the render stage's
+/// clipping and fan, on positions alone: the same bits), or `None`.
+#[inline(never)]
+fn clipped_rows(
+    stage: &VertexStage<'_, '_>,
+    idx: [u16; 3],
+    codes: [u8; 3],
+    cull: Cull,
+    screen: (i32, i32),
+) -> Option<(i32, i32)> {
+    if codes[0] | codes[1] | codes[2] == 0 {
+        return None;
+    }
+    let mut poly: Polygon<0> = Polygon::new();
+    for i in idx {
+        let _ = poly.push(ClipVertex {
+            pos: stage.clip_pos(i),
+            var: [],
+        });
+    }
+    if !clip_into(stage.planes(), codes, &mut poly) {
+        return None;
+    }
+    let vp = *stage.viewport();
+    let mut win: heapless::Vec<(i32, i32), 9> = heapless::Vec::new();
+    for v in &poly {
+        let w = to_window(v, &vp)?;
+        let _ = win.push((w.x, w.y));
+    }
+    let (&first, rest) = win.split_first()?;
+    let mut rows: Option<(i32, i32)> = None;
+    for pair in rest.windows(2) {
+        if let [b, c] = *pair
+            && let Ok(bounds) = bounds_unchecked([first, b, c], cull, &vp, screen)
+        {
+            let (lo, hi) = bounds.rows;
+            rows = Some(rows.map_or((lo, hi), |(a, b)| (a.min(lo), b.max(hi))));
+        }
+    }
+    rows
 }
 
 /// Draws the triangles of `bins` that touch the band `fb` covers. A band

@@ -68,7 +68,40 @@ if [ -n "$size_tool" ]; then
   done
 fi
 
-# Issue 15: size checks on a 32-bit usize, overflow checks on (profile limits).
+# The minimal image: one scene, one shader, one mode; budgets of fixel .text
+# (functions named fixel::, see fixel-size.sh) and of the stack one draw uses.
+echo
+echo "minimal (sphere_floor, Unfiltered nearest, mode::Span16, mode::DepthTest, draw_cached):"
+grep '^scene=sphere_floor_nearest_span16 ' "$out/host-crc.txt" | awk '{print $1, $2, $3}' > "$out/minimal-host.txt"
+text_budget=16384
+stack_budget=2048
+for t in thumbv7em-none-eabihf thumbv6m-none-eabi; do
+  m=mps2-an386; c=cortex-m4
+  [ "$t" = thumbv6m-none-eabi ] && { m=mps2-an385; c=cortex-m3; }
+  for prof in minimal release; do
+    cargo build --profile "$prof" -q --target "$t" --bin minimal
+    elf="target/$t/$prof/minimal"
+    line="$(timeout 300 qemu-system-arm -machine "$m" -cpu "$c" -nographic -monitor none -serial none \
+      -semihosting-config enable=on,target=native -icount shift=7 -kernel "$elf" | grep '^scene=')"
+    sizes="$(bash "$here/fixel-size.sh" "$elf")"
+    echo "  $t profile=$prof: $line $sizes"
+    echo "$line" | awk '{print $1, $2, $3}' | diff -u "$out/minimal-host.txt" - >/dev/null ||
+      { echo "minimal ($t, $prof): CRC differs from the host's" >&2; status=1; }
+    if [ "$prof" = minimal ]; then
+      text="$(echo "$sizes" | sed -n 's/.*by_name=\([0-9]*\).*/\1/p')"
+      stack="$(echo "$line" | sed -n 's/.*stack_peak=\([0-9]*\).*/\1/p')"
+      if [ -z "$text" ] || [ "$text" -gt "$text_budget" ]; then
+        echo "minimal ($t): fixel .text ${text:-?} B over the budget of $text_budget B" >&2; status=1
+      fi
+      if [ -z "$stack" ] || [ "$stack" -gt "$stack_budget" ]; then
+        echo "minimal ($t): stack ${stack:-?} B over the budget of $stack_budget B" >&2; status=1
+      fi
+    fi
+  done
+done
+echo "  budgets (profile minimal): fixel .text <= $text_budget B by name, stack_peak <= $stack_budget B"
+
+# Size checks on a 32-bit usize, overflow checks on (profile limits).
 echo
 cargo build --profile limits -q --target thumbv7em-none-eabihf --bin limits
 if timeout 120 qemu-system-arm -machine mps2-an386 -cpu cortex-m4 -nographic -monitor none -serial none \

@@ -8,7 +8,9 @@ use fixel::material::{Texture, Unfiltered};
 use fixel::mode::{Affine, AnyDepth, DepthMode, DepthTest, Interpolation, NoDepth, PerPixel};
 use fixel::mode::{Span8, Span16, Span32};
 use fixel::vertex::VertexCache;
-use fixel::{Camera, Cull, DrawOptions, Framebuffer, Interp, Mat4, MeshBuf, Stats, draw, draw_cached};
+use fixel::{
+    Camera, Cull, DrawOptions, Framebuffer, Interp, Mat4, MeshBuf, Stats, draw, draw_cached,
+};
 
 const W: usize = 96;
 const H: usize = 72;
@@ -85,7 +87,13 @@ fn same_as_runtime<I: Interpolation, D: DepthMode>(interp: I, depth: D, with_dep
         draw_cached(fb, &mut cache, m, mvp, &shader, &typed)
     });
     assert!(a.2.pixels > 3000 && a.2.rasterized > 100, "{:?}", a.2);
-    assert!(a == b, "{:?} depth {with_depth}: {:?} vs {:?}", interp.get(), a.2, b.2);
+    assert!(
+        a == b,
+        "{:?} depth {with_depth}: {:?} vs {:?}",
+        interp.get(),
+        a.2,
+        b.2
+    );
 }
 
 #[test]
@@ -147,4 +155,42 @@ fn no_depth_ignores_the_depth_buffer() {
     let (px1, _, _) = render(true, |fb, m, mvp| draw(fb, m, mvp, &shader, &plain));
     let differ = px.iter().zip(&px1).filter(|(a, b)| a != b).count();
     assert!(differ > 50, "{differ} pixels differ");
+}
+
+#[test]
+fn bands_with_near_clipped_triangles_equal_the_full_frame() {
+    // Binning clips a triangle that needs it and lists it only in the bands
+    // its pieces reach; band by band, the frame must still be the same.
+    let tex = texels();
+    let shader = Unfiltered::new(Texture::new(&tex, 64, 64).unwrap().into());
+    let opts = DrawOptions::new(Interp::Span16, Cull::Back);
+    let (full, full_depth, _) = render(true, |fb, m, mvp| draw(fb, m, mvp, &shader, &opts));
+    let (sphere, floor, mvp) = scene();
+    for rows in [1, 5, 8, 16] {
+        let mut px = vec![Rgb565::BLACK; W * H];
+        let mut depth = vec![0u16; W * H];
+        let meshes = [floor.mesh().unwrap(), sphere.mesh().unwrap()];
+        let mut storage = vec![0u16; 8192];
+        let (a, b) = storage.split_at_mut(4096);
+        let bins = [
+            fixel::Bins::<72>::new(a, &meshes[0], &mvp, &opts, W, H, rows).unwrap(),
+            fixel::Bins::<72>::new(b, &meshes[1], &mvp, &opts, W, H, rows).unwrap(),
+        ];
+        for y0 in (0..H).step_by(rows) {
+            let n = rows.min(H - y0);
+            let (p, d) = (
+                &mut px[y0 * W..(y0 + n) * W],
+                &mut depth[y0 * W..(y0 + n) * W],
+            );
+            let mut fb = Framebuffer::band(p, W, W, H, y0, n)
+                .unwrap()
+                .with_depth(d)
+                .unwrap();
+            fb.clear(Rgb565::BLACK);
+            for (m, bins) in meshes.iter().zip(&bins) {
+                fixel::draw_binned(&mut fb, m, &mvp, &shader, &opts, bins);
+            }
+        }
+        assert!(px == full && depth == full_depth, "bands of {rows} rows");
+    }
 }
