@@ -54,9 +54,45 @@ impl<'s, const B: usize> Bins<'s, B> {
     /// [`MAX_SCREEN`] (as [`Framebuffer`] does),
     /// the screen needs more than `B` bands, the mesh has more than 65536
     /// triangles, or `storage` cannot hold the lists ([`storage_len`]
-    /// entries always can).
+    /// entries always can). Keeps a post-transform cache of
+    /// [`CACHE`] entries on its stack (2,304 bytes); [`Bins::new_cached`]
+    /// takes one the caller owns.
     pub fn new<I: Interpolation, D: DepthMode>(
         storage: &'s mut [u16],
+        mesh: &Mesh<'_>,
+        mvp: &Mat4,
+        opts: &DrawOptions<I, D>,
+        width: usize,
+        height: usize,
+        band_rows: usize,
+    ) -> Result<Self, Error> {
+        let mut cache = VertexCache::<CACHE>::new();
+        Self::new_cached(
+            storage, &mut cache, mesh, mvp, opts, width, height, band_rows,
+        )
+    }
+
+    /// [`Bins::new`] with the caller's post-transform cache (see
+    /// [`draw_cached`](crate::draw_cached)): the same lists.
+    ///
+    /// ```
+    /// use fixel::vertex::VertexCache;
+    /// use fixel::{Bins, Camera, DrawOptions, MeshBuf};
+    /// let cube = MeshBuf::<24, 12>::cube().unwrap();
+    /// let mvp = Camera::look_at_perspective([2.0, 2.0, 4.0], [0.0; 3], [0.0, 1.0, 0.0], 60.0, 4.0 / 3.0, 0.5, 20.0)
+    ///     .unwrap()
+    ///     .view_projection();
+    /// let (mut a, mut b) = ([0u16; 256], [0u16; 256]);
+    /// let mut cache = VertexCache::<16>::new();
+    /// let opts = DrawOptions::default();
+    /// let mine = Bins::<15>::new_cached(&mut a, &mut cache, &cube.mesh().unwrap(), &mvp, &opts, 320, 240, 16).unwrap();
+    /// let theirs = Bins::<15>::new(&mut b, &cube.mesh().unwrap(), &mvp, &opts, 320, 240, 16).unwrap();
+    /// assert!((0..15).all(|k| mine.band(k) == theirs.band(k)));
+    /// ```
+    #[allow(clippy::too_many_arguments)]
+    pub fn new_cached<I: Interpolation, D: DepthMode, const K: usize>(
+        storage: &'s mut [u16],
+        cache: &mut VertexCache<K>,
         mesh: &Mesh<'_>,
         mvp: &Mat4,
         opts: &DrawOptions<I, D>,
@@ -85,8 +121,7 @@ impl<'s, const B: usize> Bins<'s, B> {
                 capacity: 1 << 16,
             });
         }
-        let mut cache = VertexCache::<CACHE>::new();
-        let mut stage = VertexStage::new(mesh, mvp, width, height, &mut cache);
+        let mut stage = VertexStage::new(mesh, mvp, width, height, cache);
         let mut counts = [0u32; B];
         for t in 0..mesh.len() {
             if let Some((b0, b1)) = band_range(&mut stage, mesh, t, opts.cull, height, band_rows) {
@@ -195,8 +230,8 @@ pub const fn bands(height: usize, band_rows: usize) -> usize {
 /// (outside one clip plane, culled, or covering no pixel row). A triangle
 /// that needs clipping is clipped here as the draw will clip it, and given
 /// the bands of its pieces' rows.
-fn band_range(
-    stage: &mut VertexStage<'_, '_>,
+fn band_range<const K: usize>(
+    stage: &mut VertexStage<'_, '_, K>,
     mesh: &Mesh<'_>,
     t: usize,
     cull: Cull,
@@ -233,8 +268,8 @@ fn band_range(
 /// The rows the pieces of a clipped triangle cover (the render stage's
 /// clipping and fan, on positions alone: the same bits), or `None`.
 #[inline(never)]
-fn clipped_rows(
-    stage: &VertexStage<'_, '_>,
+fn clipped_rows<const K: usize>(
+    stage: &VertexStage<'_, '_, K>,
     idx: [u16; 3],
     codes: [u8; 3],
     cull: Cull,
@@ -274,7 +309,9 @@ fn clipped_rows(
 
 /// Draws the triangles of `bins` that touch the band `fb` covers. A band
 /// that does not line up with the bins' bands falls back to every triangle,
-/// so the result is always the same as [`draw`](crate::draw).
+/// so the result is always the same as [`draw`](crate::draw). Keeps a
+/// post-transform cache on its stack, as `draw` does;
+/// [`draw_binned_cached`] takes the caller's.
 pub fn draw_binned<S, const N: usize, const B: usize, I: Interpolation, D: DepthMode>(
     fb: &mut Framebuffer<'_, S::Color>,
     mesh: &Mesh<'_>,
@@ -287,15 +324,55 @@ where
     S: Shader<N>,
 {
     let mut cache = VertexCache::<CACHE>::new();
+    draw_binned_cached(fb, &mut cache, mesh, mvp, shader, opts, bins)
+}
+
+/// [`draw_binned`] with the caller's post-transform cache (see
+/// [`draw_cached`](crate::draw_cached)): the same bits.
+///
+/// ```
+/// use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
+/// use fixel::bins::draw_binned_cached;
+/// use fixel::vertex::VertexCache;
+/// use fixel::{Bins, Camera, DrawOptions, Flat, Framebuffer, MeshBuf};
+///
+/// let cube = MeshBuf::<24, 12>::cube().unwrap();
+/// let mesh = cube.mesh().unwrap();
+/// let mvp = Camera::look_at_perspective([2.0, 2.0, 4.0], [0.0; 3], [0.0, 1.0, 0.0], 60.0, 4.0 / 3.0, 0.5, 20.0)
+///     .unwrap()
+///     .view_projection();
+/// let opts = DrawOptions::default();
+/// let mut cache = VertexCache::<32>::new(); // a static in firmware
+/// let mut storage = [0u16; 256];
+/// let bins = Bins::<15>::new_cached(&mut storage, &mut cache, &mesh, &mvp, &opts, 320, 240, 16).unwrap();
+/// let mut band = [Rgb565::BLACK; 320 * 16];
+/// let mut fb = Framebuffer::band(&mut band, 320, 320, 240, 112, 16).unwrap();
+/// let stats = draw_binned_cached(&mut fb, &mut cache, &mesh, &mvp, &Flat(Rgb565::RED), &opts, &bins);
+/// assert!(stats.pixels > 0);
+/// ```
+pub fn draw_binned_cached<S, const N: usize, const B: usize, I, D, const K: usize>(
+    fb: &mut Framebuffer<'_, S::Color>,
+    cache: &mut VertexCache<K>,
+    mesh: &Mesh<'_>,
+    mvp: &Mat4,
+    shader: &S,
+    opts: &DrawOptions<I, D>,
+    bins: &Bins<'_, B>,
+) -> Stats
+where
+    S: Shader<N>,
+    I: Interpolation,
+    D: DepthMode,
+{
     let (y0, rows) = (fb.y0(), fb.rows());
     let aligned = y0 % bins.band_rows == 0 && rows <= bins.band_rows;
     if !aligned {
-        return draw_triangles(fb, &mut cache, mesh, mvp, shader, opts, 0..mesh.len());
+        return draw_triangles(fb, cache, mesh, mvp, shader, opts, 0..mesh.len());
     }
     let list = bins.band(y0 / bins.band_rows);
     draw_triangles(
         fb,
-        &mut cache,
+        cache,
         mesh,
         mvp,
         shader,

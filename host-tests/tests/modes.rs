@@ -172,10 +172,17 @@ fn bands_with_near_clipped_triangles_equal_the_full_frame() {
         let meshes = [floor.mesh().unwrap(), sphere.mesh().unwrap()];
         let mut storage = vec![0u16; 8192];
         let (a, b) = storage.split_at_mut(4096);
-        let bins = [
-            fixel::Bins::<72>::new(a, &meshes[0], &mvp, &opts, W, H, rows).unwrap(),
-            fixel::Bins::<72>::new(b, &meshes[1], &mvp, &opts, W, H, rows).unwrap(),
-        ];
+        // Odd band heights bin and draw with a small cache of the caller's.
+        let mut cache = VertexCache::<4>::new();
+        let cached = rows % 2 == 1;
+        let mut bin = |s, m| {
+            if cached {
+                fixel::Bins::<72>::new_cached(s, &mut cache, m, &mvp, &opts, W, H, rows).unwrap()
+            } else {
+                fixel::Bins::<72>::new(s, m, &mvp, &opts, W, H, rows).unwrap()
+            }
+        };
+        let bins = [bin(a, &meshes[0]), bin(b, &meshes[1])];
         for y0 in (0..H).step_by(rows) {
             let n = rows.min(H - y0);
             let (p, d) = (
@@ -188,7 +195,13 @@ fn bands_with_near_clipped_triangles_equal_the_full_frame() {
                 .unwrap();
             fb.clear(Rgb565::BLACK);
             for (m, bins) in meshes.iter().zip(&bins) {
-                fixel::draw_binned(&mut fb, m, &mvp, &shader, &opts, bins);
+                if cached {
+                    fixel::bins::draw_binned_cached(
+                        &mut fb, &mut cache, m, &mvp, &shader, &opts, bins,
+                    );
+                } else {
+                    fixel::draw_binned(&mut fb, m, &mvp, &shader, &opts, bins);
+                }
             }
         }
         assert!(px == full && depth == full_depth, "bands of {rows} rows");
