@@ -132,7 +132,8 @@ pub(crate) fn clip_into<const N: usize>(
         if any & (1 << plane) == 0 {
             continue;
         }
-        *out = clip_polygon(planes, plane, out);
+        let input = out.clone();
+        clip_polygon_into(planes, plane, &input, out);
         if out.len() < 3 {
             return false;
         }
@@ -140,9 +141,14 @@ pub(crate) fn clip_into<const N: usize>(
     true
 }
 
-/// One Sutherland-Hodgman pass.
-fn clip_polygon<const N: usize>(planes: &Planes, plane: usize, poly: &Polygon<N>) -> Polygon<N> {
-    let mut out: Polygon<N> = Vec::new();
+/// One Sutherland-Hodgman pass, from `poly` into `out`.
+fn clip_polygon_into<const N: usize>(
+    planes: &Planes,
+    plane: usize,
+    poly: &Polygon<N>,
+    out: &mut Polygon<N>,
+) {
+    out.clear();
     let n = poly.len();
     for i in 0..n {
         let a = &poly[i];
@@ -162,7 +168,6 @@ fn clip_polygon<const N: usize>(planes: &Planes, plane: usize, poly: &Polygon<N>
             let _ = out.push(v);
         }
     }
-    out
 }
 
 /// The point where edge `inside -> outside` crosses the plane, computed from

@@ -6,7 +6,7 @@ use crate::mesh::MeshTriangle;
 use crate::mode::{AnyDepth, DepthMode, Interpolation};
 use crate::setup::{Bounds, Cull, Skip, bounds_unchecked, setup_unchecked};
 use crate::span::{Interp, raster};
-use crate::vertex::{CACHE, VertexCache, VertexStage, WinVertex, to_window};
+use crate::vertex::{CACHE, VertexCache, VertexStage, Viewport, WinVertex, to_window};
 use crate::{Framebuffer, Mat4, Mesh, Shader};
 
 /// Options of a draw call, fixed for all its triangles. `I` and `D` choose
@@ -248,15 +248,22 @@ fn draw_mesh<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool, 
                     continue;
                 }
             };
-        let var = if N == 0 {
-            [[0; N]; 3]
-        } else {
-            shader.triangle(&t.corners())
-        };
+        let var = varyings(shader, &t);
         let (a, b, c) = (a.with(var[0]), b.with(var[1]), c.with(var[2]));
         piece::<S, N, I, DEPTH>(fb, [&a, &b, &c], bounds, shader, opts, &mut stats);
     }
     stats
+}
+
+/// The shader's varyings at the corners of `t`. Out of line: the corners
+/// (72 bytes) live on the stack only while the shader reads them.
+#[inline(never)]
+fn varyings<S: Shader<N>, const N: usize>(shader: &S, t: &MeshTriangle<'_>) -> [[i32; N]; 3] {
+    if N == 0 {
+        [[0; N]; 3]
+    } else {
+        shader.triangle(&t.corners())
+    }
 }
 
 /// A triangle with a corner outside the clip planes: clipped in
@@ -273,12 +280,7 @@ fn clipped<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool, co
     opts: &DrawOptions<I, ()>,
     stats: &mut Stats,
 ) {
-    let vp = *stage.viewport();
-    let var = if N == 0 {
-        [[0; N]; 3]
-    } else {
-        shader.triangle(&t.corners())
-    };
+    let var = varyings(shader, t);
     // (All corners inside but not divisible, h 0 or huge, also lands here
     // with no outcode bit: nothing to draw.)
     let mut poly = Polygon::new();
@@ -292,10 +294,22 @@ fn clipped<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool, co
         stats.clipped_away += 1;
         return;
     }
-    // Every corner must divide, or nothing is drawn; then a fan from the
-    // first corner, each corner divided again as it is reached (the same
-    // bits; no array of window vertices on the stack).
-    let win = |v: &ClipVertex<N>| to_window(v, &vp);
+    fan::<S, N, I, DEPTH>(fb, &poly, stage.viewport(), shader, opts, stats);
+}
+
+/// Draws a clipped polygon as a fan from its first corner. Every corner
+/// must divide, or nothing is drawn; each is divided again as the fan
+/// reaches it (the same bits, and no array of window vertices on the stack).
+#[inline(never)]
+fn fan<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool>(
+    fb: &mut Framebuffer<'_, S::Color>,
+    poly: &Polygon<N>,
+    vp: &Viewport,
+    shader: &S,
+    opts: &DrawOptions<I, ()>,
+    stats: &mut Stats,
+) {
+    let win = |v: &ClipVertex<N>| to_window(v, vp);
     let (Some(first), true) = (
         poly.first().and_then(win),
         poly.iter().all(|v| win(v).is_some()),
@@ -308,7 +322,7 @@ fn clipped<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool, co
     for c in poly.iter().skip(1).filter_map(win) {
         if let Some(b) = prev {
             let p = [(first.x, first.y), (b.x, b.y), (c.x, c.y)];
-            match bounds_unchecked(p, opts.cull, &vp, band) {
+            match bounds_unchecked(p, opts.cull, vp, band) {
                 Ok(bounds) => {
                     piece::<S, N, I, DEPTH>(fb, [&first, &b, &c], bounds, shader, opts, stats)
                 }
