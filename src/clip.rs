@@ -60,10 +60,17 @@ impl Planes {
         if p.iter().any(|c| !c.is_finite()) {
             return NOT_FINITE;
         }
+        // The planes' distances with their zero coefficients left out:
+        // `dist` adds products `0 * c` (signed zeros, `p` being finite), so
+        // these differ from it at most in the sign of a zero, which
+        // `>= 0` does not see. Two products and six sums instead of 24 and
+        // 18 (each a library call on cores without FPU).
+        let [x, y, z, h] = *p;
+        let (gx, gy) = (self.0[2][3] * h, self.0[4][3] * h);
+        let d = [z + h, h - z, x + gx, gx - x, y + gy, gy - y];
         let mut code = 0;
-        for i in 0..6 {
-            // `!(d >= 0)` also catches NaN.
-            if !(self.dist(i, p) >= 0.0) {
+        for (i, d) in d.iter().enumerate() {
+            if !(*d >= 0.0) {
                 code |= 1 << i;
             }
         }

@@ -101,6 +101,45 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
     }
 }
 
+/// `x.floor() as i32`, exactly, from the bits of `x` (32-bit integer
+/// operations only): the floor for `|x| < 2^31`, saturating past it as `as`
+/// does, NaN gives 0.
+///
+/// ```
+/// use fixel::fmath::floor_i32;
+/// assert_eq!((floor_i32(2.5), floor_i32(-2.5), floor_i32(-0.0), floor_i32(-1e-30)), (2, -3, 0, -1));
+/// assert_eq!((floor_i32(3e9), floor_i32(-3e9), floor_i32(f32::NAN)), (i32::MAX, i32::MIN, 0));
+/// assert_eq!(floor_i32(-2_147_483_648.0), i32::MIN);
+/// ```
+pub fn floor_i32(x: f32) -> i32 {
+    let bits = x.to_bits();
+    let neg = bits >> 31 != 0;
+    let exp = (bits >> 23) & 0xFF;
+    if exp == 0xFF && bits & 0x7F_FFFF != 0 {
+        return 0; // NaN
+    }
+    if exp < 127 {
+        // |x| < 1: 0, or -1 below zero (-0.0 is zero).
+        return if neg && bits << 1 != 0 { -1 } else { 0 };
+    }
+    let e = exp - 127;
+    if e >= 31 {
+        return if neg { i32::MIN } else { i32::MAX };
+    }
+    let mant = (bits & 0x7F_FFFF) | 0x80_0000;
+    let (whole, exact) = if e >= 23 {
+        (mant << (e - 23), true)
+    } else {
+        (mant >> (23 - e), mant & ((1 << (23 - e)) - 1) == 0)
+    };
+    // whole < 2^31 (e <= 30), so the casts are exact.
+    if neg {
+        -(whole as i32) - i32::from(!exact)
+    } else {
+        whole as i32
+    }
+}
+
 /// `floor(x * 2^frac)` as an `i64`, exactly, from the bits of `x` (no float
 /// operation, so no soft-float call on FPU-less cores); saturates past
 /// `i64`, NaN gives 0. `frac` at most 62.

@@ -82,32 +82,40 @@ fn window(pos: &[f32; 4], vp: &Viewport) -> Option<WinVertex<0>> {
     let xw = (x * inv_h + 1.0) * vp.half_w;
     let yw = (1.0 - y * inv_h) * vp.half_h;
     let zw = (z * inv_h + 1.0) * 0.5;
-    let lim = SUBPIXEL_LIMIT as f32;
-    let sx = floor(xw * SUBPIXEL_ONE as f32 + 0.5);
-    let sy = floor(yw * SUBPIXEL_ONE as f32 + 0.5);
-    if !(sx.abs() < lim && sy.abs() < lim && inv_h.is_finite() && inv_h > 0.0 && zw.is_finite()) {
+    // Rounded to 1/256 px: floors taken on the bits, in 32-bit integers
+    // (the same values as `floor(v) as i32`, with no float call on cores
+    // without FPU); NaN is caught here, since `floor_i32` makes it 0.
+    let (vx, vy) = (
+        xw * SUBPIXEL_ONE as f32 + 0.5,
+        yw * SUBPIXEL_ONE as f32 + 0.5,
+    );
+    let (sx, sy) = (fmath::floor_i32(vx), fmath::floor_i32(vy));
+    let lim = SUBPIXEL_LIMIT as u32;
+    let nan = |v: f32| v.to_bits() & 0x7FFF_FFFF > 0x7F80_0000;
+    if !(sx.unsigned_abs() < lim
+        && sy.unsigned_abs() < lim
+        && !nan(vx)
+        && !nan(vy)
+        && inv_h.is_finite()
+        && inv_h > 0.0
+        && zw.is_finite())
+    {
         return None;
     }
-    let zmax = (65535 << DEPTH_FRAC_BITS) as f32;
-    let zq = floor(zw * zmax + 0.5).clamp(0.0, zmax);
+    let zmax = 65535 << DEPTH_FRAC_BITS;
+    let zq = fmath::floor_i32(zw * zmax as f32 + 0.5).clamp(0, zmax);
     // |xw| < 2^15 px here, so xw 2^16 < 2^31; scaling by a power of two is
     // exact, and f32 values past 2^23 are already whole.
     let fine = ATTR_ONE as f32;
     Some(WinVertex {
-        x: sx as i32,
-        y: sy as i32,
-        fx: floor(xw * fine + 0.5) as i32,
-        fy: floor(yw * fine + 0.5) as i32,
-        z: zq as i32,
+        x: sx,
+        y: sy,
+        fx: fmath::floor_i32(xw * fine + 0.5),
+        fy: fmath::floor_i32(yw * fine + 0.5),
+        z: zq,
         inv_h,
         var: [],
     })
-}
-
-/// [`fmath::floor`] out of line: five per vertex, one copy.
-#[inline(never)]
-fn floor(x: f32) -> f32 {
-    fmath::floor(x)
 }
 
 /// Entries of the post-transform cache [`draw`](crate::draw) keeps on its

@@ -718,7 +718,14 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
         ) else {
             return nearest_span_general::<C, DEPTH>(self, pixels, depth, var, step, z, dz);
         };
-        let (mw, mh) = ((1u32 << lw) - 1, (1u32 << lh) - 1);
+        // The table has 2^(lw + lh) texels, so the row and column masks
+        // together are `last`: masking with it again costs one `and` and
+        // lets the compiler drop the bounds check.
+        let Some(last) = table.len().checked_sub(1) else {
+            return nearest_span_general::<C, DEPTH>(self, pixels, depth, var, step, z, dz);
+        };
+        let mw = (1u32 << lw) - 1;
+        let _ = lh;
         // 20.12 -> 16.16 (wrapping), half a 2^-12 unit up as the provided loop rounds.
         let texel_frac = 16 - TEXEL_FRAC_BITS;
         let start = |v: i32| ((v as u32) << texel_frac).wrapping_add(1 << (texel_frac - 1));
@@ -726,8 +733,8 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
         let (du, dv) = ((step[0] >> 28) as u32, (step[1] >> 28) as u32);
         let fallback = t.fallback;
         let texel = |u: u32, v: u32| {
-            let i = (((v >> 16) & mh) << lw) | ((u >> 16) & mw);
-            table.get(i as usize).copied().unwrap_or(fallback)
+            let i = (((v >> 16) << lw) | ((u >> 16) & mw)) as usize & last;
+            table.get(i).copied().unwrap_or(fallback)
         };
         if DEPTH {
             let mut z = z;
