@@ -95,12 +95,184 @@ pub fn recip_norm(x: u32) -> u32 {
     for _ in 0..2 {
         // e = 2 - x y (x in 0.32, y in 2.30 -> x y in 2.30 after >> 32);
         // 32 x 32 -> 64-bit products only (one `umull` each on Cortex-M3+).
-        let xy = ((u64::from(x) * u64::from(y)) >> 32) as u32;
+        let xy = (mul_uu(x, y) >> 32) as u32;
         let e = (1u32 << 31).wrapping_sub(xy);
-        y = ((u64::from(y) * u64::from(e)) >> 30).min(u64::from(u32::MAX)) as u32;
+        y = (mul_uu(y, e) >> 30).min(u64::from(u32::MAX)) as u32;
     }
     // y ~ 2^62 / x; one more bit for 2^63 / x.
     (u64::from(y) << 1).min(u64::from(u32::MAX)) as u32
+}
+
+/// `a * b`, exact: one `smull` where the core has a 32 x 32 -> 64-bit
+/// multiply; on ARMv6-M (`MULS` only) four 16 x 16-bit products, where the
+/// compiler would otherwise call a 64 x 64-bit library routine.
+///
+/// ```
+/// assert_eq!(fixel::formats::mul_ii(-7, i32::MIN), 7 * (1i64 << 31));
+/// ```
+#[inline(always)]
+pub fn mul_ii(a: i32, b: i32) -> i64 {
+    if cfg!(fixel_mul16) {
+        mul_ii_halves(a, b)
+    } else {
+        i64::from(a) * i64::from(b)
+    }
+}
+
+/// `a * b` for a signed and an unsigned factor, exact (see [`mul_ii`]).
+///
+/// ```
+/// assert_eq!(fixel::formats::mul_iu(-3, u32::MAX), -3 * i64::from(u32::MAX));
+/// ```
+#[inline(always)]
+pub fn mul_iu(a: i32, b: u32) -> i64 {
+    if cfg!(fixel_mul16) {
+        mul_iu_halves(a, b)
+    } else {
+        i64::from(a) * i64::from(b)
+    }
+}
+
+/// `a * b` for unsigned factors, exact (see [`mul_ii`]).
+///
+/// ```
+/// assert_eq!(fixel::formats::mul_uu(u32::MAX, u32::MAX), u64::from(u32::MAX) * u64::from(u32::MAX));
+/// ```
+#[inline(always)]
+pub fn mul_uu(a: u32, b: u32) -> u64 {
+    if cfg!(fixel_mul16) {
+        mul_uu_halves(a, b)
+    } else {
+        u64::from(a) * u64::from(b)
+    }
+}
+
+/// `a.wrapping_mul(b)` for an `i64` and a small factor: on ARMv6-M from
+/// 32-bit pieces (see [`mul_ii`]), elsewhere (and when fixel is built for
+/// size) the native multiply.
+///
+/// ```
+/// assert_eq!(fixel::formats::mul_wrapping(-5_000_000_000, -7), 35_000_000_000);
+/// assert_eq!(fixel::formats::mul_wrapping(i64::MAX, 3), i64::MAX.wrapping_mul(3));
+/// ```
+#[inline(always)]
+pub fn mul_wrapping(a: i64, b: i32) -> i64 {
+    if cfg!(all(fixel_mul16, not(fixel_small))) {
+        mul_wrapping_pieces(a, b)
+    } else {
+        a.wrapping_mul(i64::from(b))
+    }
+}
+
+#[inline(always)]
+fn mul_wrapping_pieces(a: i64, b: i32) -> i64 {
+    // a = hi 2^32 + lo, lo unsigned: a b = lo b + (hi b mod 2^32) 2^32 (mod 2^64).
+    let (lo, hi) = (a as u32, (a >> 32) as i32);
+    mul_iu(b, lo).wrapping_add(i64::from(hi.wrapping_mul(b)) << 32)
+}
+
+/// `(x >> s) as i32` for `s < 64`: on ARMv6-M from the two 32-bit halves
+/// (a 64-bit shift by a variable amount is a library call there), unless
+/// fixel is built for size.
+///
+/// ```
+/// assert_eq!(fixel::formats::shr_low32(-1 << 40, 38), -4);
+/// assert_eq!(fixel::formats::shr_low32(0x1234_5678_9abc_def0, 4), 0x89ab_cdef_u32 as i32);
+/// ```
+#[inline(always)]
+pub fn shr_low32(x: i64, s: u32) -> i32 {
+    if cfg!(all(fixel_mul16, not(fixel_small))) {
+        shr_low32_halves(x, s)
+    } else {
+        (x >> s) as i32
+    }
+}
+
+#[inline(always)]
+fn shr_low32_halves(x: i64, s: u32) -> i32 {
+    let (lo, hi) = (x as u32, (x >> 32) as i32);
+    if s >= 32 {
+        hi >> ((s - 32) & 31)
+    } else if s == 0 {
+        lo as i32
+    } else {
+        ((lo >> s) | ((hi as u32) << (32 - s))) as i32
+    }
+}
+
+/// `x.leading_zeros()`: on ARMv6-M (no `CLZ`) a five-step binary search
+/// instead of a library call, unless fixel is built for size.
+///
+/// ```
+/// assert_eq!((fixel::formats::clz(0), fixel::formats::clz(1), fixel::formats::clz(u32::MAX)), (32, 31, 0));
+/// ```
+#[inline(always)]
+pub fn clz(x: u32) -> u32 {
+    if cfg!(all(fixel_mul16, not(fixel_small))) {
+        clz_search(x)
+    } else {
+        x.leading_zeros()
+    }
+}
+
+#[inline(always)]
+fn clz_search(x: u32) -> u32 {
+    if x == 0 {
+        return 32;
+    }
+    let (mut x, mut n) = (x, 0);
+    if x >> 16 == 0 {
+        n += 16;
+        x <<= 16;
+    }
+    if x >> 24 == 0 {
+        n += 8;
+        x <<= 8;
+    }
+    if x >> 28 == 0 {
+        n += 4;
+        x <<= 4;
+    }
+    if x >> 30 == 0 {
+        n += 2;
+        x <<= 2;
+    }
+    if x >> 31 == 0 {
+        n += 1;
+    }
+    n
+}
+
+// a = ah 2^16 + al with al in [0, 2^16) and ah the arithmetic shift (signed),
+// so that every partial product below fits 32 bits. Inlined, unless fixel
+// is built for size.
+#[cfg_attr(fixel_small, inline(never))]
+#[cfg_attr(not(fixel_small), inline(always))]
+fn mul_ii_halves(a: i32, b: i32) -> i64 {
+    let (al, ah) = ((a & 0xFFFF) as u32, a >> 16);
+    let (bl, bh) = ((b & 0xFFFF) as u32, b >> 16);
+    let ll = al * bl; // < 2^32
+    let mid = i64::from(al as i32 * bh) + i64::from(ah * bl as i32); // each |.| < 2^31
+    (i64::from(ah * bh) << 32) + (mid << 16) + i64::from(ll)
+}
+
+#[cfg_attr(fixel_small, inline(never))]
+#[cfg_attr(not(fixel_small), inline(always))]
+fn mul_iu_halves(a: i32, b: u32) -> i64 {
+    let (al, ah) = ((a & 0xFFFF) as u32, a >> 16);
+    let (bl, bh) = (b & 0xFFFF, b >> 16);
+    let ll = al * bl; // < 2^32
+    let mid = i64::from(al * bh) + i64::from(ah * bl as i32); // < 2^32, |.| < 2^31
+    (i64::from(ah * bh as i32) << 32) + (mid << 16) + i64::from(ll)
+}
+
+#[cfg_attr(fixel_small, inline(never))]
+#[cfg_attr(not(fixel_small), inline(always))]
+fn mul_uu_halves(a: u32, b: u32) -> u64 {
+    let (al, ah) = (a & 0xFFFF, a >> 16);
+    let (bl, bh) = (b & 0xFFFF, b >> 16);
+    let mid = u64::from(al * bh) + u64::from(ah * bl);
+    (u64::from(ah * bh) << 32) + (mid << 16) + u64::from(al * bl)
 }
 
 /// A reciprocal `1/x` of a positive integer, kept as a normalised mantissa
@@ -143,7 +315,67 @@ impl Recip {
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
     use super::*;
+
+    #[test]
+    fn products_from_halves_are_exact() {
+        let edge = [
+            0,
+            1,
+            -1,
+            2,
+            0xFFFF,
+            0x1_0000,
+            -0x1_0000,
+            0x7FFF,
+            -0x8000,
+            i32::MAX,
+            i32::MIN,
+            i32::MIN + 1,
+        ];
+        let mut x = 0x2545_F491_u32;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            x as i32
+        };
+        let mut pairs: std::vec::Vec<(i32, i32)> = std::vec::Vec::new();
+        for &a in &edge {
+            for &b in &edge {
+                pairs.push((a, b));
+            }
+        }
+        for _ in 0..100_000 {
+            pairs.push((next(), next()));
+        }
+        for (a, b) in pairs {
+            let wide = (i64::from(a) << 32) ^ i64::from(b).wrapping_mul(0x9E37_79B9);
+            assert_eq!(
+                mul_wrapping_pieces(wide, b),
+                wide.wrapping_mul(i64::from(b))
+            );
+            for s in [0, 1, 5, 31, 32, 33, 47, 62, 63] {
+                assert_eq!(
+                    shr_low32_halves(wide, s),
+                    (wide >> s) as i32,
+                    "{wide} >> {s}"
+                );
+            }
+            assert_eq!(clz_search(a as u32), (a as u32).leading_zeros());
+            assert_eq!(mul_ii_halves(a, b), i64::from(a) * i64::from(b), "{a} {b}");
+            assert_eq!(
+                mul_iu_halves(a, b as u32),
+                i64::from(a) * i64::from(b as u32),
+                "{a} {b}"
+            );
+            assert_eq!(
+                mul_uu_halves(a as u32, b as u32),
+                u64::from(a as u32) * u64::from(b as u32)
+            );
+        }
+    }
 
     #[test]
     fn recip_norm_is_within_4_units_everywhere() {

@@ -17,7 +17,7 @@
 
 use crate::formats::{
     ATTR_BITS, ATTR_ONE, BARY_BITS, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS, Recip,
-    SUBPIXEL_BITS, SUBPIXEL_ONE, recip_norm,
+    SUBPIXEL_BITS, SUBPIXEL_ONE, clz, mul_ii, mul_iu, mul_wrapping, recip_norm, shr_low32,
 };
 use crate::vertex::{Viewport, WinVertex};
 
@@ -455,10 +455,10 @@ impl<const N: usize> Triangle<N> {
 
     /// The change of `B_1`, `B_2` over `n` pixels to the right.
     #[inline(always)]
-    pub fn bary_step(&self, n: i64) -> Bary2 {
+    pub fn bary_step(&self, n: i32) -> Bary2 {
         [
-            self.bary[0].a.wrapping_mul(n),
-            self.bary[1].a.wrapping_mul(n),
+            mul_wrapping(self.bary[0].a, n),
+            mul_wrapping(self.bary[1].a, n),
         ]
     }
 
@@ -470,22 +470,22 @@ impl<const N: usize> Triangle<N> {
         // b_k = B_k / D in 2^-30: the high word of B_k over D' (whose
         // reciprocal is `mant / 2^60`), clamped to [-1/2, 3/2] beyond the
         // triangle, where no pixel is drawn.
-        let half_mant = i64::from(self.inv_area.mant >> 1);
+        let half_mant = self.inv_area.mant >> 1;
         let (lo, hi) = self.b_range;
         let weight = |b: i64| {
             // max, min: `clamp` has a panic path (lo < hi by construction).
             let b = ((b >> 32) as i32 >> self.extra).max(lo).min(hi);
-            ((i64::from(b) * half_mant) >> (BARY_BITS - 1)) as i32
+            (mul_iu(b, half_mant) >> (BARY_BITS - 1)) as i32
         };
         let (b1, b2) = (weight(bary[0]), weight(bary[1]));
         let zk = DEPTH_FINE_BITS - DEPTH_FRAC_BITS;
-        let zs = i64::from(self.dz[0]) * i64::from(b1) + i64::from(self.dz[1]) * i64::from(b2);
+        let zs = mul_ii(self.dz[0], b1) + mul_ii(self.dz[1], b2);
         // Under 2^32 near the triangle; not below 0 just beyond it.
         let z = (self.z0 + (zs >> (BARY_BITS - zk))).max(0) as u32;
         let mut var = self.var0;
         if N > 0 {
             // Weights times 1/h (0.24): |lam w| < 2^55, so each fits an i32.
-            let pw = |lam: i32, w: u32| ((i64::from(lam) * i64::from(w)) >> PERSP_BITS) as i32;
+            let pw = |lam: i32, w: u32| (mul_iu(lam, w) >> PERSP_BITS) as i32;
             // (Wraps only far beyond the triangle, where no pixel is drawn.)
             let p0 = pw(ONE.wrapping_sub(b1).wrapping_sub(b2), self.w[0]);
             let p1 = pw(b1, self.w[1]);
@@ -493,26 +493,22 @@ impl<const N: usize> Triangle<N> {
             // In (0, 2^30] on the triangle and near it (the weights sum to
             // one there); wrapping, and at least 1, beyond.
             let den = p0.wrapping_add(p1).wrapping_add(p2).max(1) as u32;
-            let l = den.leading_zeros();
+            let l = clz(den);
             // 2^62 / (den 2^l), in [2^30, 2^31]: fits a signed 32 x 32 product.
-            let r = i64::from(recip_norm(den << l) >> 1);
+            let r = recip_norm(den << l) >> 1;
             for k in 0..N {
                 // |num| < den 2^bits on the triangle: 31 bits of it are kept
                 // (beyond the triangle the value wraps; the clamp below
                 // keeps it in range).
-                let num = (i64::from(p1) * i64::from(self.dvar[0][k]))
-                    .wrapping_add(i64::from(p2) * i64::from(self.dvar[1][k]));
+                let num = mul_ii(p1, self.dvar[0][k]).wrapping_add(mul_ii(p2, self.dvar[1][k]));
                 let t = (self.bits[k] + 2).saturating_sub(l);
-                let q = (i64::from((num >> t) as i32) * r) >> (62 - t - l);
+                let q = shr_low32(mul_iu(shr_low32(num, t), r), 62 - t - l);
                 // The clamp to the corners' range only acts beyond the
                 // triangle's unsnapped edges (pixels the snap adds); max and
                 // min rather than `clamp`, which has a panic path.
                 // On the triangle q and var0 + q fit an i32 (beyond, the
                 // wrapped value is clamped like any other).
-                var[k] = self.var0[k]
-                    .wrapping_add(q as i32)
-                    .max(self.lo[k])
-                    .min(self.hi[k]);
+                var[k] = self.var0[k].wrapping_add(q).max(self.lo[k]).min(self.hi[k]);
             }
         }
         Sample { var, z }

@@ -9,7 +9,7 @@
 //! Every value depends only on the pixel and the triangle, never on where a
 //! band starts, so bands put together equal the full frame bit for bit.
 
-use crate::formats::{DEPTH_FINE_BITS, Step, step_from_fixed};
+use crate::formats::{DEPTH_FINE_BITS, Step, mul_wrapping, step_from_fixed};
 use crate::mode::Interpolation;
 use crate::setup::{Bary2, BaryFn, Edge, Sample, Triangle, bary_add};
 use crate::{Framebuffer, Shader};
@@ -190,10 +190,10 @@ pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpo
         let start = match at {
             // `py - py0` rows down and `xl - px0` pixels across: exact steps.
             Some((px0, py0, p)) => {
-                let (dx, dy) = (i64::from(xl - px0), i64::from(py - py0));
+                let (dx, dy) = (xl - px0, py - py0);
                 let mv = |v: i64, f: &BaryFn| {
-                    v.wrapping_add(f.a.wrapping_mul(dx))
-                        .wrapping_add(f.b.wrapping_mul(dy))
+                    v.wrapping_add(mul_wrapping(f.a, dx))
+                        .wrapping_add(mul_wrapping(f.b, dy))
                 };
                 [mv(p[0], &tri.bary[0]), mv(p[1], &tri.bary[1])]
             }
@@ -322,7 +322,7 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
 ) {
     let len_all = pixels.len();
     let seg = 1usize << log2;
-    let d = tri.bary_step(seg as i64);
+    let d = tri.bary_step(seg as i32);
     // Knot by knot: the row's first pixel, then each segment's end — the
     // next one's first pixel for a whole segment, the row's last pixel for
     // the last (partial) one. One `resolve` serves them all.
@@ -357,7 +357,7 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
             p = bary_add(p, d);
             n = 0;
         } else {
-            p = bary_add(p, tri.bary_step(len as i64 - 1));
+            p = bary_add(p, tri.bary_step(len as i32 - 1));
             n = len - 1;
         }
     }
