@@ -499,26 +499,38 @@ impl<'a, C: Texel> Sampler<'a, C> {
         let (i, j) = (s >> TEXEL_FRAC_BITS, t >> TEXEL_FRAC_BITS);
         let fw = F::weight((s & FRAC_MASK) as u32);
         let gw = F::weight((t & FRAC_MASK) as u32);
-        // The four indices: rows y0, y1 and columns x0, x1, wrapped once each.
-        let (x0, x1, y0, y1) = match self.pow2_repeat {
+        let tex = &self.texture;
+        let (c00, c10, c01, c11) = match self.pow2_repeat {
             Some((lw, lh)) => {
                 let (mw, mh) = ((1u32 << lw) - 1, (1u32 << lh) - 1);
                 let (y0, y1) = ((j as u32 & mh) << lw, ((j + 1) as u32 & mh) << lw);
-                (i as u32 & mw, (i + 1) as u32 & mw, y0, y1)
+                let (x0, x1) = (i as u32 & mw, (i + 1) as u32 & mw);
+                // The table is 2^(lw + lh) texels: indices masked with its
+                // last one (a no-op) are in bounds, with no check per texel.
+                let n = 1usize << (lw + lh);
+                match tex.texels.get(..n) {
+                    Some(table) => {
+                        let at = |i: u32| {
+                            let i = i as usize & (n - 1);
+                            table.get(i).copied().unwrap_or(tex.fallback).rgb()
+                        };
+                        (at(y0 + x0), at(y0 + x1), at(y1 + x0), at(y1 + x1))
+                    }
+                    None => {
+                        let at = |i: u32| tex.at_index(i as usize).rgb();
+                        (at(y0 + x0), at(y0 + x1), at(y1 + x0), at(y1 + x1))
+                    }
+                }
             }
             None => {
+                // The four indices: rows y0, y1 and columns x0, x1, wrapped once each.
                 let w = self.texture.width;
-                (
-                    self.u.wrap(i),
-                    self.u.wrap(i + 1),
-                    self.v.wrap(j) * w,
-                    self.v.wrap(j + 1) * w,
-                )
+                let (x0, x1) = (self.u.wrap(i), self.u.wrap(i + 1));
+                let (y0, y1) = (self.v.wrap(j) * w, self.v.wrap(j + 1) * w);
+                let at = |i: u32| tex.at_index(i as usize).rgb();
+                (at(y0 + x0), at(y0 + x1), at(y1 + x0), at(y1 + x1))
             }
         };
-        let tex = &self.texture;
-        let at = |x: u32, y: u32| tex.at_index((y + x) as usize).rgb();
-        let (c00, c10, c01, c11) = (at(x0, y0), at(x1, y0), at(x0, y1), at(x1, y1));
         core::array::from_fn(|k| {
             let top = lerp(c00[k].into(), c10[k].into(), fw);
             let bottom = lerp(c01[k].into(), c11[k].into(), fw);
