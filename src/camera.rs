@@ -82,6 +82,22 @@ impl Mat4 {
         m
     }
 
+    /// Rotation by `angle` radians about the z axis (right-handed: x turns
+    /// towards y).
+    ///
+    /// ```
+    /// use fixel::Mat4;
+    /// let p = Mat4::rotate_z(core::f32::consts::FRAC_PI_2).transform([1.0, 0.0, 0.0]);
+    /// assert!(p[0].abs() < 1e-6 && (p[1] - 1.0).abs() < 1e-6);
+    /// ```
+    pub fn rotate_z(angle: f32) -> Mat4 {
+        let (s, c) = fmath::sin_cos(angle);
+        let mut m = Mat4::IDENTITY;
+        m.cols[0] = [c, s, 0.0, 0.0];
+        m.cols[1] = [-s, c, 0.0, 0.0];
+        m
+    }
+
     /// Rotation by `angle` radians about the x axis (right-handed).
     pub fn rotate_x(angle: f32) -> Mat4 {
         let (s, c) = fmath::sin_cos(angle);
@@ -185,6 +201,40 @@ impl Mat4 {
     }
 }
 
+/// `a * b` is [`Mat4::mul`]: `b` applies first.
+///
+/// ```
+/// use fixel::Mat4;
+/// let m = Mat4::translate([1.0, 0.0, 0.0]) * Mat4::scale([2.0, 2.0, 2.0]);
+/// assert_eq!(m, Mat4::translate([1.0, 0.0, 0.0]).mul(&Mat4::scale([2.0, 2.0, 2.0])));
+/// ```
+impl core::ops::Mul for Mat4 {
+    type Output = Mat4;
+    fn mul(self, rhs: Mat4) -> Mat4 {
+        Mat4::mul(&self, &rhs)
+    }
+}
+
+/// gluPerspective's four numbers, named: a camera's lens.
+///
+/// ```
+/// use fixel::{Camera, Perspective};
+/// let lens = Perspective { fovy_deg: 60.0, aspect: 320.0 / 240.0, near: 0.5, far: 100.0 };
+/// let cam = Camera::new([0.0, 2.0, 6.0], [0.0, 0.5, 0.0], [0.0, 1.0, 0.0], lens).unwrap();
+/// assert_eq!(cam, Camera::look_at_perspective([0.0, 2.0, 6.0], [0.0, 0.5, 0.0], [0.0, 1.0, 0.0], 60.0, 320.0 / 240.0, 0.5, 100.0).unwrap());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Perspective {
+    /// Vertical field of view in degrees, in `(0, 180)`.
+    pub fovy_deg: f32,
+    /// Width over height.
+    pub aspect: f32,
+    /// Distance to the near plane, `> 0`.
+    pub near: f32,
+    /// Distance to the far plane, `> near`.
+    pub far: f32,
+}
+
 /// A camera: a view matrix and a projection matrix.
 ///
 /// ```
@@ -204,7 +254,22 @@ pub struct Camera {
 }
 
 impl Camera {
-    /// gluLookAt followed by gluPerspective.
+    /// gluLookAt followed by gluPerspective with `lens`: fails as
+    /// [`Mat4::look_at`] and [`Mat4::perspective`] do.
+    pub fn new(
+        eye: [f32; 3],
+        target: [f32; 3],
+        up: [f32; 3],
+        lens: Perspective,
+    ) -> Result<Camera, crate::Error> {
+        Ok(Camera {
+            view: Mat4::look_at(eye, target, up)?,
+            projection: Mat4::perspective(lens.fovy_deg, lens.aspect, lens.near, lens.far)?,
+        })
+    }
+
+    /// gluLookAt followed by gluPerspective ([`Camera::new`] with the
+    /// lens's four numbers in a row).
     #[allow(clippy::too_many_arguments)]
     pub fn look_at_perspective(
         eye: [f32; 3],
@@ -215,10 +280,13 @@ impl Camera {
         near: f32,
         far: f32,
     ) -> Result<Camera, crate::Error> {
-        Ok(Camera {
-            view: Mat4::look_at(eye, target, up)?,
-            projection: Mat4::perspective(fovy_deg, aspect, near, far)?,
-        })
+        let lens = Perspective {
+            fovy_deg,
+            aspect,
+            near,
+            far,
+        };
+        Camera::new(eye, target, up, lens)
     }
 
     /// `projection * view`.

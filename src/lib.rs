@@ -69,7 +69,7 @@ mod tests;
 
 pub use bins::{Bins, draw_binned};
 pub use builder::MeshBuf;
-pub use camera::{Camera, Mat4};
+pub use camera::{Camera, Mat4, Perspective};
 pub use error::Error;
 pub use mesh::{Corner, Mesh, MeshTriangle};
 pub use render::{DrawOptions, Stats, draw, draw_cached};

@@ -143,14 +143,6 @@ fn core_err(what: &str) -> impl Fn(fixel::Error) -> CliError + '_ {
 }
 
 /// Column-major rotation about z.
-fn rotate_z(angle: f32) -> Mat4 {
-    let (s, c) = angle.sin_cos();
-    let mut m = Mat4::IDENTITY;
-    m.cols[0] = [c, s, 0.0, 0.0];
-    m.cols[1] = [-s, c, 0.0, 0.0];
-    m
-}
-
 fn camera(eye: [f32; 3], target: [f32; 3], fovy: f32, aspect: f32, far: f32) -> Result<Mat4> {
     Camera::look_at_perspective(eye, target, [0.0, 1.0, 0.0], fovy, aspect, 0.1, far)
         .map(|c| c.view_projection())
@@ -249,7 +241,7 @@ impl Assets {
         };
         let sampler = Sampler::new(tex).wrap(Wrap::Repeat, Wrap::Clamp);
         let shader = SphereMap::<_, Bilinear, Rgb565>::new(sampler);
-        let model = rotate_z(0.41).mul(&Mat4::rotate_y(2.2));
+        let model = Mat4::rotate_z(0.41) * Mat4::rotate_y(2.2);
         draw(fb, &mesh, &vp.mul(&model), &shader, &BACK)
     }
 
