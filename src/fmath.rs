@@ -187,6 +187,22 @@ mod tests {
     use super::*;
 
     #[test]
+    fn floor_i32_is_floor_as_i32_for_every_kind_of_f32() {
+        // Every exponent, both signs, mantissas from a fixed sequence, and
+        // the specials: the bit-level floor equals the float one.
+        let mut m = 0x1234_567u32;
+        for bits in (0..=0x1FFu32)
+            .flat_map(|se| (0..64).map(move |k| (se << 23) | ((k * 0x2_0F3B) & 0x7F_FFFF)))
+        {
+            m = m.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            for b in [bits, (bits & !0x7F_FFFF) | (m & 0x7F_FFFF)] {
+                let x = f32::from_bits(b);
+                assert_eq!(floor_i32(x), floor(x) as i32, "{x:e} ({b:#010x})");
+            }
+        }
+    }
+
+    #[test]
     fn sin_cos_within_its_bound_over_the_stated_range() {
         let mut worst = 0.0f64;
         let mut x = -4096.0f32;

@@ -82,14 +82,14 @@ fn window(pos: &[f32; 4], vp: &Viewport) -> Option<WinVertex<0>> {
     let xw = (x * inv_h + 1.0) * vp.half_w;
     let yw = (1.0 - y * inv_h) * vp.half_h;
     let zw = (z * inv_h + 1.0) * 0.5;
-    // Rounded to 1/256 px: floors taken on the bits, in 32-bit integers
-    // (the same values as `floor(v) as i32`, with no float call on cores
-    // without FPU); NaN is caught here, since `floor_i32` makes it 0.
+    // Rounded to 1/256 px (on cores without FPU the floors are taken on the
+    // bits, with no float call); NaN is caught here, since `floor_i32`
+    // makes it 0.
     let (vx, vy) = (
         xw * SUBPIXEL_ONE as f32 + 0.5,
         yw * SUBPIXEL_ONE as f32 + 0.5,
     );
-    let (sx, sy) = (fmath::floor_i32(vx), fmath::floor_i32(vy));
+    let (sx, sy) = (floor_i32(vx), floor_i32(vy));
     let lim = SUBPIXEL_LIMIT as u32;
     let nan = |v: f32| v.to_bits() & 0x7FFF_FFFF > 0x7F80_0000;
     if !(sx.unsigned_abs() < lim
@@ -103,19 +103,38 @@ fn window(pos: &[f32; 4], vp: &Viewport) -> Option<WinVertex<0>> {
         return None;
     }
     let zmax = 65535 << DEPTH_FRAC_BITS;
-    let zq = fmath::floor_i32(zw * zmax as f32 + 0.5).clamp(0, zmax);
+    let zq = floor_i32(zw * zmax as f32 + 0.5).clamp(0, zmax);
     // |xw| < 2^15 px here, so xw 2^16 < 2^31; scaling by a power of two is
     // exact, and f32 values past 2^23 are already whole.
     let fine = ATTR_ONE as f32;
     Some(WinVertex {
         x: sx,
         y: sy,
-        fx: fmath::floor_i32(xw * fine + 0.5),
-        fy: fmath::floor_i32(yw * fine + 0.5),
+        fx: floor_i32(xw * fine + 0.5),
+        fy: floor_i32(yw * fine + 0.5),
         z: zq,
         inv_h,
         var: [],
     })
+}
+
+/// Cores with a floating-point unit (the `eabihf` Cortex-M, x86, AArch64).
+const HARD_FLOAT: bool = cfg!(any(
+    target_abi = "eabihf",
+    target_arch = "x86_64",
+    target_arch = "x86",
+    target_arch = "aarch64"
+));
+
+/// `x.floor() as i32`: through the FPU where there is one, else on the
+/// bits ([`fmath::floor_i32`]); the same value either way.
+#[inline(always)]
+fn floor_i32(x: f32) -> i32 {
+    if HARD_FLOAT {
+        fmath::floor(x) as i32
+    } else {
+        fmath::floor_i32(x)
+    }
 }
 
 /// Entries of the post-transform cache [`draw`](crate::draw) keeps on its
