@@ -190,7 +190,7 @@ mod tests {
     fn floor_i32_is_floor_as_i32_for_every_kind_of_f32() {
         // Every exponent, both signs, mantissas from a fixed sequence, and
         // the specials: the bit-level floor equals the float one.
-        let mut m = 0x1234_567u32;
+        let mut m = 0x0123_4567_u32;
         for bits in (0..=0x1FFu32)
             .flat_map(|se| (0..64).map(move |k| (se << 23) | ((k * 0x2_0F3B) & 0x7F_FFFF)))
         {
