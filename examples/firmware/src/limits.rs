@@ -15,7 +15,9 @@
 #![no_std]
 #![no_main]
 
-use cortex_m_rt::{ExceptionFrame, entry, exception};
+mod exit;
+
+use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use embedded_graphics_core::pixelcolor::{Gray8, GrayColor};
 
@@ -195,19 +197,5 @@ fn main() -> ! {
     } else {
         debug::EXIT_FAILURE
     });
-    loop {}
-}
-
-#[exception]
-unsafe fn HardFault(_ef: &ExceptionFrame) -> ! {
-    hprintln!("limits: HardFault");
-    debug::exit(debug::EXIT_FAILURE);
-    loop {}
-}
-
-#[panic_handler]
-fn panic(info: &core::panic::PanicInfo) -> ! {
-    hprintln!("limits: panic: {}", info);
-    debug::exit(debug::EXIT_FAILURE);
     loop {}
 }

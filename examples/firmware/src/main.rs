@@ -11,9 +11,12 @@
 #![no_main]
 
 use core::ptr::{read_volatile, write_volatile};
-use cortex_m_rt::{ExceptionFrame, entry, exception};
+mod exit;
+
+use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use embedded_graphics_core::pixelcolor::Rgb565;
+use exit::fail;
 
 use fixel::Framebuffer;
 use fixel::vertex::{VertexCache, VertexStage};
@@ -164,24 +167,4 @@ pub extern "C" fn bench_start() {
 #[inline(never)]
 pub extern "C" fn bench_stop() {
     core::hint::black_box(2u32);
-}
-
-fn fail(what: &str) -> ! {
-    hprintln!("error: {}", what);
-    debug::exit(debug::EXIT_FAILURE);
-    loop {}
-}
-
-#[exception]
-unsafe fn HardFault(_ef: &ExceptionFrame) -> ! {
-    hprintln!("HardFault");
-    debug::exit(debug::EXIT_FAILURE);
-    loop {}
-}
-
-#[panic_handler]
-fn panic(info: &core::panic::PanicInfo) -> ! {
-    hprintln!("panic: {}", info);
-    debug::exit(debug::EXIT_FAILURE);
-    loop {}
 }

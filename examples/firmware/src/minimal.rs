@@ -13,9 +13,12 @@
 #![no_main]
 
 use core::ptr::{read_volatile, write_volatile};
-use cortex_m_rt::{ExceptionFrame, entry, exception};
+mod exit;
+
+use cortex_m_rt::entry;
 use cortex_m_semihosting::{debug, hprintln};
 use embedded_graphics_core::pixelcolor::Rgb565;
+use exit::fail;
 
 use fixel::material::{Texture, Unfiltered};
 use fixel::mode::{DepthTest, Span16};
@@ -140,24 +143,5 @@ fn main() -> ! {
         stats.triangles,
     );
     debug::exit(debug::EXIT_SUCCESS);
-    loop {}
-}
-
-fn fail(what: &str) -> ! {
-    hprintln!("error: {}", what);
-    debug::exit(debug::EXIT_FAILURE);
-    loop {}
-}
-
-#[exception]
-unsafe fn HardFault(_ef: &ExceptionFrame) -> ! {
-    hprintln!("HardFault");
-    debug::exit(debug::EXIT_FAILURE);
-    loop {}
-}
-
-#[panic_handler]
-fn panic(_: &core::panic::PanicInfo) -> ! {
-    debug::exit(debug::EXIT_FAILURE);
     loop {}
 }
