@@ -6,11 +6,15 @@
 //! computes fixed-point varyings (reduced by a common period so large
 //! coordinates keep their precision), its per-pixel stage is integer only.
 
+mod filter;
+mod sampler;
 pub mod solid;
 pub mod sphere;
 pub mod texture;
+mod textured;
 pub mod trig;
 pub mod volume;
+mod wrap;
 
 pub use solid::{Marble, NoiseShader, SmoothStripes, Stripes};
 pub use sphere::{SphereMap, sphere_uv};

@@ -14,7 +14,9 @@ use core::marker::PhantomData;
 
 use embedded_graphics_core::pixelcolor::{PixelColor, Rgb888};
 
-use super::texture::{Filter, Sampler, TEXEL_FRAC_BITS, Texel, TexelCoord, rgb888};
+use super::filter::Filter;
+use super::sampler::Sampler;
+use super::texture::{TEXEL_FRAC_BITS, Texel, TexelCoord, rgb888};
 use super::trig;
 use crate::{Corner, Shader};
 

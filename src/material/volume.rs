@@ -22,10 +22,9 @@ use core::marker::PhantomData;
 
 use embedded_graphics_core::pixelcolor::{Gray8, GrayColor, PixelColor, Rgb888};
 
-use super::texture::{
-    Axis, FILTERED_FRAC_BITS, Filter, TEXEL_FRAC_BITS, Texel, TexelCoord, Wrap, check_size, lerp,
-    rgb888,
-};
+use super::filter::{Filter, lerp};
+use super::texture::{FILTERED_FRAC_BITS, TEXEL_FRAC_BITS, Texel, TexelCoord, check_size, rgb888};
+use super::wrap::{Axis, Wrap};
 use crate::{Corner, Error, Shader};
 
 /// Largest width, height or depth of a [`Volume`].

@@ -1,0 +1,199 @@
+//! [`Sampler`]: a texture with a wrap per axis and a sample origin, and the
+//! filters' texel fetches (conventions §5).
+
+use embedded_graphics_core::pixelcolor::Rgb888;
+
+use super::filter::{Filter, lerp};
+use super::texture::{
+    FILTERED_FRAC_BITS, FRAC_MASK, HALF_TEXEL, TEXEL_FRAC_BITS, Texel, TexelCoord, Texture, rgb888,
+};
+use super::wrap::{Axis, Wrap, to_q32};
+
+/// Where the bilinear and Hermite filters put their samples (conventions §5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Origin {
+    /// Samples at texel centres, `s' = s - 1/2` (Direct3D, OpenGL). The
+    /// default. A texel then shows its own colour at its centre.
+    #[default]
+    Centre,
+    /// Samples at texel corners, `s' = s` (the notes' formula as written):
+    /// the same image shifted by half a texel up and left.
+    Corner,
+}
+
+/// A texture with a wrap per axis and a sample origin: everything a filter
+/// needs to turn texel-space coordinates into a colour.
+///
+/// ```
+/// use embedded_graphics_core::pixelcolor::{Gray8, Rgb888};
+/// use fixel::material::{Hermite, Nearest, Origin, Sampler, Texture, Wrap};
+/// const T: [Gray8; 3] = [Gray8::new(0), Gray8::new(30), Gray8::new(90)];
+/// let s = Sampler::new(Texture::new(&T, 3, 1).unwrap()).wrap(Wrap::Clamp, Wrap::Repeat);
+/// assert_eq!(s.sample::<Nearest>([0.5, 0.0]), Rgb888::new(30, 30, 30));
+/// // Hermite at a texel centre is that texel.
+/// assert_eq!(s.sample::<Hermite>([2.5 / 3.0, 0.5]), Rgb888::new(90, 90, 90));
+/// // With the corner origin, samples sit at texel corners.
+/// let c = s.origin(Origin::Corner);
+/// assert_eq!(c.sample::<Hermite>([2.0 / 3.0, 0.5]), Rgb888::new(90, 90, 90));
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct Sampler<'a, C> {
+    pub(super) texture: Texture<'a, C>,
+    pub(super) u: Axis,
+    pub(super) v: Axis,
+    pub(super) origin: Origin,
+    /// Power-of-two table with repeat on both axes: `(log2 width, log2 height)`.
+    /// Decided when the sampler is made; the per-pixel code then masks and
+    /// shifts instead of dispatching on the wrap mode.
+    pub(super) pow2_repeat: Option<(u32, u32)>,
+}
+
+impl<'a, C: Texel> Sampler<'a, C> {
+    /// `texture` with repeat on both axes and the centre origin.
+    pub fn new(texture: Texture<'a, C>) -> Self {
+        Sampler {
+            texture,
+            u: Axis::new(texture.width, Wrap::Repeat),
+            v: Axis::new(texture.height, Wrap::Repeat),
+            origin: Origin::Centre,
+            pow2_repeat: None,
+        }
+        .wrap(Wrap::Repeat, Wrap::Repeat)
+    }
+
+    /// The same with wraps `u` (horizontal) and `v` (vertical).
+    pub fn wrap(self, u: Wrap, v: Wrap) -> Self {
+        let t = self.texture;
+        let pow2_repeat = (u == Wrap::Repeat && v == Wrap::Repeat && t.is_pow2())
+            .then(|| (t.width.trailing_zeros(), t.height.trailing_zeros()));
+        Sampler {
+            u: Axis::new(t.width, u),
+            v: Axis::new(t.height, v),
+            pow2_repeat,
+            ..self
+        }
+    }
+
+    /// Table index of texel `(i, j)` (any integers), wrapped.
+    #[inline(always)]
+    fn index(&self, i: i32, j: i32) -> usize {
+        match self.pow2_repeat {
+            Some((lw, lh)) => {
+                let x = i as u32 & ((1 << lw) - 1);
+                let y = j as u32 & ((1 << lh) - 1);
+                ((y << lw) | x) as usize
+            }
+            None => self.v.wrap(j) as usize * self.texture.width as usize + self.u.wrap(i) as usize,
+        }
+    }
+
+    /// The same with sample origin `origin` (bilinear and Hermite only).
+    pub fn origin(self, origin: Origin) -> Self {
+        Sampler { origin, ..self }
+    }
+
+    /// The texture.
+    pub fn texture(&self) -> Texture<'a, C> {
+        self.texture
+    }
+
+    /// Offset subtracted from texel coordinates before filter `F` (2^-12 texel).
+    #[inline(always)]
+    fn shift<F: Filter>(&self) -> i64 {
+        if F::INTERPOLATES && self.origin == Origin::Centre {
+            HALF_TEXEL
+        } else {
+            0
+        }
+    }
+
+    /// The varyings `(s', t')` of three corners' uv for filter `F`, in
+    /// [`TexelCoord`] bits, origin shift included.
+    pub fn varyings<F: Filter>(&self, uv: [[f32; 2]; 3]) -> [[i32; 2]; 3] {
+        let sh = self.shift::<F>();
+        let s = self.u.varyings(uv.map(|c| to_q32(c[0])), sh);
+        let t = self.v.varyings(uv.map(|c| to_q32(c[1])), sh);
+        [[s[0], t[0]], [s[1], t[1]], [s[2], t[2]]]
+    }
+
+    /// Varyings from texel-space coordinates already in [`TexelCoord`] bits
+    /// (the sphere map computes them per pixel): the origin shift only.
+    #[inline(always)]
+    pub(crate) fn shift_coords<F: Filter>(&self, s: i32, t: i32) -> (i32, i32) {
+        let sh = self.shift::<F>() as i32;
+        (s.wrapping_sub(sh), t.wrapping_sub(sh))
+    }
+
+    /// The texel under `(s, t)` (nearest, no origin shift).
+    #[inline(always)]
+    pub fn nearest(&self, s: TexelCoord, t: TexelCoord) -> C {
+        let (s, t) = (s.to_bits(), t.to_bits());
+        self.texture
+            .at_index(self.index(s >> TEXEL_FRAC_BITS, t >> TEXEL_FRAC_BITS))
+    }
+
+    /// Filter `F` at varyings `(s', t')`: 8.8 channels (`0..=65280`).
+    #[inline(always)]
+    pub fn filter<F: Filter>(&self, s: TexelCoord, t: TexelCoord) -> [u32; 3] {
+        if !F::INTERPOLATES {
+            return self
+                .nearest(s, t)
+                .rgb()
+                .map(|c| u32::from(c) << FILTERED_FRAC_BITS);
+        }
+        let (s, t) = (s.to_bits(), t.to_bits());
+        let (i, j) = (s >> TEXEL_FRAC_BITS, t >> TEXEL_FRAC_BITS);
+        let fw = F::weight((s & FRAC_MASK) as u32);
+        let gw = F::weight((t & FRAC_MASK) as u32);
+        let tex = &self.texture;
+        let (c00, c10, c01, c11) = match self.pow2_repeat {
+            Some((lw, lh)) => {
+                let (mw, mh) = ((1u32 << lw) - 1, (1u32 << lh) - 1);
+                let (y0, y1) = ((j as u32 & mh) << lw, ((j + 1) as u32 & mh) << lw);
+                let (x0, x1) = (i as u32 & mw, (i + 1) as u32 & mw);
+                // The table is 2^(lw + lh) texels: indices masked with its
+                // last one (a no-op) are in bounds, with no check per texel.
+                let n = 1usize << (lw + lh);
+                match tex.texels.get(..n) {
+                    Some(table) => {
+                        let at = |i: u32| {
+                            let i = i as usize & (n - 1);
+                            table.get(i).copied().unwrap_or(tex.fallback).rgb()
+                        };
+                        (at(y0 + x0), at(y0 + x1), at(y1 + x0), at(y1 + x1))
+                    }
+                    None => {
+                        let at = |i: u32| tex.at_index(i as usize).rgb();
+                        (at(y0 + x0), at(y0 + x1), at(y1 + x0), at(y1 + x1))
+                    }
+                }
+            }
+            None => {
+                // The four indices: rows y0, y1 and columns x0, x1, wrapped once each.
+                let w = self.texture.width;
+                let (x0, x1) = (self.u.wrap(i), self.u.wrap(i + 1));
+                let (y0, y1) = (self.v.wrap(j) * w, self.v.wrap(j + 1) * w);
+                let at = |i: u32| tex.at_index(i as usize).rgb();
+                (at(y0 + x0), at(y0 + x1), at(y1 + x0), at(y1 + x1))
+            }
+        };
+        core::array::from_fn(|k| {
+            let top = lerp(c00[k].into(), c10[k].into(), fw);
+            let bottom = lerp(c01[k].into(), c11[k].into(), fw);
+            (lerp(top, bottom, gw) + (1 << 15)) >> 16
+        })
+    }
+
+    /// Filter `F` at texture coordinates `uv`, through the same varyings
+    /// path as the shaders (handy for tests and previews).
+    pub fn sample<F: Filter>(&self, uv: [f32; 2]) -> Rgb888 {
+        let v = self.varyings::<F>([uv; 3])[0];
+        rgb888(self.filter::<F>(TexelCoord::from_bits(v[0]), TexelCoord::from_bits(v[1])))
+    }
+}
+
+impl<'a, C: Texel> From<Texture<'a, C>> for Sampler<'a, C> {
+    fn from(t: Texture<'a, C>) -> Self {
+        Sampler::new(t)
+    }
+}

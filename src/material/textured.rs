@@ -1,0 +1,305 @@
+//! The 2-D texture shaders (conventions §5): [`Textured`], [`Unfiltered`]
+//! and [`Modulated`], with the span loops and the modulation.
+
+use core::marker::PhantomData;
+
+use embedded_graphics_core::pixelcolor::{PixelColor, Rgb888};
+
+use super::filter::{Bilinear, Filter, Hermite, Nearest};
+use super::sampler::Sampler;
+use super::texture::{FILTERED_FRAC_BITS, TEXEL_FRAC_BITS, Texel, TexelCoord, rgb888};
+use crate::formats::{DEPTH_FINE_BITS, DepthFine, Step};
+use crate::{Corner, Shader};
+
+/// A filtered texture at the interpolated uv, in any output colour `O`.
+/// Varyings: `[s', t']` in [`TexelCoord`].
+///
+/// Made with [`Textured::nearest`], [`Textured::bilinear`] or
+/// [`Textured::hermite`], which fix the filter and leave the output colour
+/// to be inferred from where the shader is used: drawn into a
+/// `Framebuffer<Rgb565>`, it writes Rgb565, with no type to spell out.
+///
+/// ```
+/// use fixel::pixelcolor::{Rgb565, RgbColor};
+/// use fixel::material::{Texture, Textured};
+/// use fixel::{Corner, Shader};
+/// const T: [Rgb565; 1] = [Rgb565::CYAN];
+/// let shader = Textured::hermite(Texture::new(&T, 1, 1).unwrap().into());
+/// let c = Corner { position: [0.0; 3], uv: [0.3, 0.7], color: [255; 3] };
+/// let v = shader.triangle(&[c; 3]);
+/// let out: Rgb565 = shader.shade(&v[0]);
+/// assert_eq!(out, Rgb565::CYAN);
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct Textured<'a, C, F = Bilinear, O = Rgb888> {
+    sampler: Sampler<'a, C>,
+    _m: PhantomData<(F, O)>,
+}
+
+impl<'a, C: Texel, F: Filter, O> Textured<'a, C, F, O> {
+    /// The shader with filter `F` and output colour `O` (as the type says;
+    /// see [`Textured::bilinear`] and its siblings to have them inferred).
+    pub fn new(sampler: Sampler<'a, C>) -> Self {
+        Textured {
+            sampler,
+            _m: PhantomData,
+        }
+    }
+}
+
+impl<'a, C: Texel, O> Textured<'a, C, Nearest, O> {
+    /// The shader with the [`Nearest`] filter; the output colour `O` is
+    /// inferred from where the shader is used (the framebuffer it draws
+    /// into). For the texel itself with no conversion, [`Unfiltered`] is
+    /// faster.
+    ///
+    /// ```
+    /// use fixel::pixelcolor::{Gray8, GrayColor, Rgb888};
+    /// use fixel::material::{Texture, Textured};
+    /// use fixel::{Corner, Shader};
+    /// const T: [Rgb888; 2] = [Rgb888::new(0, 0, 0), Rgb888::new(200, 200, 200)];
+    /// let shader = Textured::nearest(Texture::new(&T, 2, 1).unwrap().into());
+    /// let c = Corner { position: [0.0; 3], uv: [0.75, 0.0], color: [255; 3] };
+    /// let out: Gray8 = shader.shade(&shader.triangle(&[c; 3])[0]);
+    /// assert_eq!(out.luma(), 200);
+    /// ```
+    pub fn nearest(sampler: Sampler<'a, C>) -> Self {
+        Textured::new(sampler)
+    }
+}
+
+impl<'a, C: Texel, O> Textured<'a, C, Bilinear, O> {
+    /// The shader with the [`Bilinear`] filter; the output colour `O` is
+    /// inferred from where the shader is used (the framebuffer it draws
+    /// into).
+    ///
+    /// ```
+    /// use fixel::pixelcolor::{Rgb565, RgbColor};
+    /// use fixel::material::{Texture, Textured};
+    /// use fixel::{Camera, DrawOptions, Framebuffer, MeshBuf, draw};
+    ///
+    /// # fn main() -> Result<(), fixel::Error> {
+    /// static TEXELS: [Rgb565; 4] = [Rgb565::RED, Rgb565::GREEN, Rgb565::BLUE, Rgb565::WHITE];
+    /// let shader = Textured::bilinear(Texture::new(&TEXELS, 2, 2)?.into());
+    /// let cube = MeshBuf::<24, 12>::cube()?;
+    /// let camera = Camera::look_at_perspective(
+    ///     [2.0, 2.0, 4.0], [0.0; 3], [0.0, 1.0, 0.0], 60.0, 1.0, 0.5, 50.0,
+    /// )?;
+    /// let mut pixels = [Rgb565::BLACK; 64 * 64];
+    /// let mut fb = Framebuffer::new(&mut pixels, 64, 64, 64)?;
+    /// // The shader writes Rgb565 because `fb` holds Rgb565.
+    /// let stats = draw(&mut fb, &cube.mesh()?, &camera.view_projection(), &shader, &DrawOptions::default());
+    /// assert!(stats.pixels > 500);
+    /// # Ok(())
+    /// # }
+    /// ```
+    pub fn bilinear(sampler: Sampler<'a, C>) -> Self {
+        Textured::new(sampler)
+    }
+}
+
+impl<'a, C: Texel, O> Textured<'a, C, Hermite, O> {
+    /// The shader with the [`Hermite`] filter; the output colour `O` is
+    /// inferred from where the shader is used (the framebuffer it draws
+    /// into). See [`Textured`] for an example.
+    pub fn hermite(sampler: Sampler<'a, C>) -> Self {
+        Textured::new(sampler)
+    }
+}
+
+impl<C: Texel, F: Filter, O: PixelColor + From<Rgb888>> Shader<2> for Textured<'_, C, F, O> {
+    type Color = O;
+    fn triangle(&self, corners: &[Corner; 3]) -> [[i32; 2]; 3] {
+        self.sampler.varyings::<F>(corners.each_ref().map(|c| c.uv))
+    }
+    #[inline(always)]
+    fn shade(&self, v: &[i32; 2]) -> O {
+        let [s, t] = v.map(TexelCoord::from_bits);
+        O::from(rgb888(self.sampler.filter::<F>(s, t)))
+    }
+}
+
+/// The nearest texel itself, written without conversion (output colour =
+/// texel type): the fastest texture shader. Varyings: `[s, t]` in [`TexelCoord`].
+///
+/// ```
+/// use embedded_graphics_core::pixelcolor::Gray8;
+/// use fixel::material::{Texture, Unfiltered};
+/// use fixel::{Corner, Shader};
+/// const T: [Gray8; 2] = [Gray8::new(10), Gray8::new(20)];
+/// let shader = Unfiltered::new(Texture::new(&T, 2, 1).unwrap().into());
+/// let c = Corner { position: [0.0; 3], uv: [-0.25, 0.0], color: [255; 3] };
+/// assert_eq!(shader.shade(&shader.triangle(&[c; 3])[0]), Gray8::new(20));
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct Unfiltered<'a, C> {
+    sampler: Sampler<'a, C>,
+}
+
+impl<'a, C: Texel> Unfiltered<'a, C> {
+    /// The shader.
+    pub fn new(sampler: Sampler<'a, C>) -> Self {
+        Unfiltered { sampler }
+    }
+}
+
+impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
+    type Color = C;
+    fn triangle(&self, corners: &[Corner; 3]) -> [[i32; 2]; 3] {
+        self.sampler
+            .varyings::<Nearest>(corners.each_ref().map(|c| c.uv))
+    }
+    #[inline(always)]
+    fn shade(&self, v: &[i32; 2]) -> C {
+        self.sampler
+            .nearest(TexelCoord::from_bits(v[0]), TexelCoord::from_bits(v[1]))
+    }
+
+    /// Power-of-two tables with repeat: the texel address steps in 16.16
+    /// texels, wrapping (exact modulo 2^16 texels, a multiple of the
+    /// period), masked per pixel; the step keeps 16 of the 32.32 step's
+    /// fraction bits, so over 32 pixels the sample point moves less than
+    /// 2^-11 texel from the provided loop's. Other tables use that loop.
+    #[inline(always)]
+    fn shade_span<const DEPTH: bool>(
+        &self,
+        pixels: &mut [C],
+        depth: &mut [u16],
+        var: [i32; 2],
+        step: [Step; 2],
+        z: DepthFine,
+        dz: i32,
+    ) {
+        let t = &self.sampler.texture;
+        let (Some((lw, lh)), Some(table)) = (
+            self.sampler.pow2_repeat,
+            t.texels.get(..(t.width as usize) * (t.height as usize)),
+        ) else {
+            return nearest_span_general::<C, DEPTH>(self, pixels, depth, var, step, z, dz);
+        };
+        // The table has 2^(lw + lh) texels, so the row and column masks
+        // together are `last`: masking with it again costs one `and` and
+        // lets the compiler drop the bounds check.
+        let Some(last) = table.len().checked_sub(1) else {
+            return nearest_span_general::<C, DEPTH>(self, pixels, depth, var, step, z, dz);
+        };
+        let mw = (1u32 << lw) - 1;
+        let _ = lh;
+        // 20.12 -> 16.16 (wrapping), half a 2^-12 unit up as the provided loop rounds.
+        let texel_frac = 16 - TEXEL_FRAC_BITS;
+        let start = |v: i32| ((v as u32) << texel_frac).wrapping_add(1 << (texel_frac - 1));
+        let (mut u, mut v) = (start(var[0]), start(var[1]));
+        let (du, dv) = ((step[0] >> 28) as u32, (step[1] >> 28) as u32);
+        let fallback = t.fallback;
+        let texel = |u: u32, v: u32| {
+            let i = (((v >> 16) << lw) | ((u >> 16) & mw)) as usize & last;
+            table.get(i).copied().unwrap_or(fallback)
+        };
+        if DEPTH {
+            let mut z = z;
+            for (p, d) in pixels.iter_mut().zip(depth.iter_mut()) {
+                let zz = (z >> DEPTH_FINE_BITS) as u16;
+                if zz < *d {
+                    *d = zz;
+                    *p = texel(u, v);
+                }
+                u = u.wrapping_add(du);
+                v = v.wrapping_add(dv);
+                z = z.wrapping_add(dz as u32);
+            }
+        } else {
+            for p in pixels.iter_mut() {
+                *p = texel(u, v);
+                u = u.wrapping_add(du);
+                v = v.wrapping_add(dv);
+            }
+        }
+    }
+}
+
+/// The provided span loop of [`Shader::shade_span`] for [`Unfiltered`]
+/// (tables that are not power-of-two repeats), out of line so that it does
+/// not crowd the fast loop's registers.
+#[inline(never)]
+fn nearest_span_general<C: Texel, const DEPTH: bool>(
+    shader: &Unfiltered<'_, C>,
+    pixels: &mut [C],
+    depth: &mut [u16],
+    var: [i32; 2],
+    step: [Step; 2],
+    z: DepthFine,
+    dz: i32,
+) {
+    crate::shader::shade_span_each::<_, 2, DEPTH>(shader, pixels, depth, var, step, z, dz);
+}
+
+/// Fractional bits of a modulation varying: 255 (full) is `1 << 15`.
+pub const MODULATION_FRAC_BITS: u32 = 15;
+
+/// A per-vertex colour channel as a modulation varying: `round(c / 255 * 2^15)`.
+#[inline]
+pub(crate) fn modulation_varying(c: u8) -> i32 {
+    ((u32::from(c) << MODULATION_FRAC_BITS) + 127) as i32 / 255
+}
+
+/// `round(tex * k)` per channel, `tex` 8.8 (the filtered colour before
+/// rounding), `k` in 1.15 (clamped to 0..=1): one rounding (conventions §5).
+#[inline(always)]
+pub(crate) fn modulate(tex: [u32; 3], k: [i32; 3]) -> Rgb888 {
+    let m = |c: u32, k: i32| {
+        let k = k.clamp(0, 1 << MODULATION_FRAC_BITS) as u32;
+        let shift = FILTERED_FRAC_BITS + MODULATION_FRAC_BITS;
+        // c <= 255 * 256, k <= 2^15: the product fits in u32.
+        ((c * k + (1 << (shift - 1))) >> shift).min(255) as u8
+    };
+    Rgb888::new(m(tex[0], k[0]), m(tex[1], k[1]), m(tex[2], k[2]))
+}
+
+/// A filtered texture times the interpolated per-vertex colour or
+/// irradiance `k` (conventions §5: `round(tex * k / 255)` per channel, `tex`
+/// the filtered colour before rounding).
+/// Varyings: `[s', t', kr, kg, kb]`, `s', t'` in [`TexelCoord`], `k` with
+/// [`MODULATION_FRAC_BITS`] (255 is 1.0).
+///
+/// ```
+/// use embedded_graphics_core::pixelcolor::{Rgb888, RgbColor};
+/// use fixel::material::{Modulated, Nearest, Texture};
+/// use fixel::{Corner, Shader};
+/// const T: [Rgb888; 1] = [Rgb888::new(200, 100, 50)];
+/// let shader = Modulated::<_, Nearest, Rgb888>::new(Texture::new(&T, 1, 1).unwrap().into());
+/// let c = Corner { position: [0.0; 3], uv: [0.0; 2], color: [255, 128, 0] };
+/// assert_eq!(shader.shade(&shader.triangle(&[c; 3])[0]), Rgb888::new(200, 50, 0));
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct Modulated<'a, C, F = Bilinear, O = Rgb888> {
+    sampler: Sampler<'a, C>,
+    _m: PhantomData<(F, O)>,
+}
+
+impl<'a, C: Texel, F: Filter, O> Modulated<'a, C, F, O> {
+    /// The shader.
+    pub fn new(sampler: Sampler<'a, C>) -> Self {
+        Modulated {
+            sampler,
+            _m: PhantomData,
+        }
+    }
+}
+
+impl<C: Texel, F: Filter, O: PixelColor + From<Rgb888>> Shader<5> for Modulated<'_, C, F, O> {
+    type Color = O;
+    fn triangle(&self, corners: &[Corner; 3]) -> [[i32; 5]; 3] {
+        let st = self.sampler.varyings::<F>(corners.each_ref().map(|c| c.uv));
+        core::array::from_fn(|i| {
+            let k = corners[i].color.map(modulation_varying);
+            [st[i][0], st[i][1], k[0], k[1], k[2]]
+        })
+    }
+    #[inline(always)]
+    fn shade(&self, v: &[i32; 5]) -> O {
+        let tex = self
+            .sampler
+            .filter::<F>(TexelCoord::from_bits(v[0]), TexelCoord::from_bits(v[1]));
+        O::from(modulate(tex, [v[2], v[3], v[4]]))
+    }
+}

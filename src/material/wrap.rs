@@ -1,0 +1,139 @@
+//! Wraps of a texel index per axis (conventions §5): the [`Wrap`] modes
+//! and the per-axis maths that reduce an index or a triangle's varyings.
+
+use super::texture::TEXEL_FRAC_BITS;
+
+/// What happens to a texel index outside `0..n` on one axis (conventions §5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Wrap {
+    /// `i mod n`: the notes' "use the fractional parts" (tiles the plane).
+    #[default]
+    Repeat,
+    /// `min(max(i, 0), n - 1)`: clamp to the edge texel.
+    Clamp,
+    /// GL's mirrored repeat: period `2n`, every other tile reversed.
+    Mirror,
+}
+
+impl Wrap {
+    /// The period of the wrap in texture units (`u`), 0 if none.
+    #[inline]
+    fn period_log2(self) -> Option<u32> {
+        match self {
+            Wrap::Repeat => Some(0),
+            Wrap::Mirror => Some(1),
+            Wrap::Clamp => None,
+        }
+    }
+}
+
+/// How one axis reduces an index to `0..n`, decided once per sampler.
+#[derive(Debug, Clone, Copy)]
+enum AxisMode {
+    /// Power-of-two repeat: a mask.
+    RepeatMask,
+    /// Power-of-two mirror: a mask and a conditional complement.
+    MirrorMask,
+    /// Repeat, any size: a reciprocal multiply.
+    Repeat,
+    /// Mirror, any size.
+    Mirror,
+    /// Clamp to edge.
+    Clamp,
+}
+
+/// One axis of a table: its size and wrap, with the constants the wrap needs.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Axis {
+    n: u32,
+    mode: AxisMode,
+    /// The wrap's period in texels (`n` or `2n`); for masks, `period - 1`.
+    period: u32,
+    /// `floor(2^32 / period)`.
+    recip: u32,
+    /// A multiple of `period` at least `2^20`: makes every index positive.
+    bias: u32,
+    pub(crate) wrap: Wrap,
+}
+
+impl Axis {
+    pub(crate) fn new(n: u32, wrap: Wrap) -> Self {
+        let n = n.max(1);
+        let period = if wrap == Wrap::Mirror { 2 * n } else { n };
+        let pow2 = n.is_power_of_two();
+        let mode = match wrap {
+            Wrap::Repeat if pow2 => AxisMode::RepeatMask,
+            Wrap::Mirror if pow2 => AxisMode::MirrorMask,
+            Wrap::Repeat => AxisMode::Repeat,
+            Wrap::Mirror => AxisMode::Mirror,
+            Wrap::Clamp => AxisMode::Clamp,
+        };
+        let recip = ((1u64 << 32) / u64::from(period)).min(u64::from(u32::MAX)) as u32;
+        let bias = (1u32 << 20).div_ceil(period) * period;
+        Axis {
+            n,
+            mode,
+            period,
+            recip,
+            bias,
+            wrap,
+        }
+    }
+
+    /// `i mod period` for `|i| <= 2^20` (every index a [`TexelCoord`] can hold).
+    #[inline(always)]
+    fn reduce(&self, i: i32) -> u32 {
+        let ii = (i as u32).wrapping_add(self.bias);
+        // floor(ii / period) or one less: the remainder is in [0, 2 period).
+        let q = ((u64::from(ii) * u64::from(self.recip)) >> 32) as u32;
+        let r = ii.wrapping_sub(q.wrapping_mul(self.period));
+        if r >= self.period { r - self.period } else { r }
+    }
+
+    /// Wrapped index, always `< n`.
+    #[inline(always)]
+    pub(crate) fn wrap(&self, i: i32) -> u32 {
+        let n = self.n;
+        match self.mode {
+            AxisMode::RepeatMask => i as u32 & (n - 1),
+            AxisMode::MirrorMask => {
+                let m = i as u32 & (self.period - 1);
+                if m >= n { m ^ (self.period - 1) } else { m }
+            }
+            // max then min, not clamp: clamp has a panic path for min > max.
+            AxisMode::Clamp => i.min(n as i32 - 1).max(0) as u32,
+            AxisMode::Repeat => self.reduce(i),
+            AxisMode::Mirror => {
+                let m = self.reduce(i);
+                if m >= n { self.period - 1 - m } else { m }
+            }
+        }
+    }
+
+    /// Texel-space varyings (20.12) of three coordinates in table units,
+    /// given as 32.32 fixed point: reduced by a common multiple of the wrap's
+    /// period (exactly, in integers), scaled by `n`, floored, then `shift`
+    /// (in 2^-12 texel) subtracted. Saturates past the `i32` range. Out of
+    /// line: once per axis and triangle.
+    #[inline(never)]
+    pub(crate) fn varyings(&self, q: [i64; 3], shift: i64) -> [i32; 3] {
+        let min = q[0].min(q[1]).min(q[2]);
+        let k = match self.wrap.period_log2() {
+            Some(p) => (min >> (32 + p)) << (32 + p),
+            None => 0,
+        };
+        let n = i64::from(self.n);
+        q.map(|x| {
+            let s = x.saturating_sub(k).saturating_mul(n) >> (32 - TEXEL_FRAC_BITS);
+            s.saturating_sub(shift)
+                .clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
+        })
+    }
+}
+
+/// A coordinate in table units as 32.32 fixed point, rounded down (exact
+/// for `|x| < 2^31`; saturates past that, NaN is 0).
+#[inline(never)]
+pub(crate) fn to_q32(x: f32) -> i64 {
+    crate::fmath::floor_fixed(x, 32)
+}
