@@ -1,0 +1,258 @@
+//! Shader probes of the varyings (texture orientation, corner ranges), closed
+//! builder meshes, and the public stage functions' input checks.
+
+use super::*;
+
+/// Texture coordinates as a colour (8 fractional bits of each), so a
+/// mirrored or misplaced texture shows as different pixels.
+struct UvProbe;
+impl Shader<2> for UvProbe {
+    type Color = Rgb888;
+    fn triangle(&self, c: &[Corner; 3]) -> [[i32; 2]; 3] {
+        c.map(|c| c.uv.map(|t| (t * 65536.0) as i32))
+    }
+    fn shade(&self, v: &[i32; 2]) -> Rgb888 {
+        Rgb888::new((v[0] >> 8) as u8, (v[1] >> 8) as u8, (v[0] >> 16) as u8)
+    }
+}
+
+/// The builders' closed meshes face outward: seen from outside, culling
+/// back faces changes no pixel of a depth-tested frame (with the faces
+/// wound inward it changes every one).
+#[test]
+fn culling_back_faces_of_closed_builder_meshes_changes_nothing() {
+    let (w, h) = (96usize, 72usize);
+    let sphere = MeshBuf::<561, 1024>::uv_sphere(32, 16).unwrap();
+    let cube = MeshBuf::<24, 12>::cube().unwrap();
+    let render = |mesh: &Mesh, mvp: &Mat4, cull: Cull| {
+        let mut px = vec![Rgb888::BLACK; w * h];
+        let mut depth = vec![0u16; w * h];
+        let mut fb = Framebuffer::new(&mut px, w, h, w)
+            .unwrap()
+            .with_depth(&mut depth)
+            .unwrap();
+        fb.clear(Rgb888::BLACK);
+        let opts = DrawOptions::new(Interp::Perspective, cull);
+        let stats = draw(&mut fb, mesh, mvp, &UvProbe, &opts);
+        (px, depth, stats)
+    };
+    for (name, mesh) in [
+        ("sphere", sphere.mesh().unwrap()),
+        ("cube", cube.mesh().unwrap()),
+    ] {
+        for eye in [
+            [0.0, 0.0, 4.0],
+            [3.0, 2.0, 2.5],
+            [-2.0, -3.0, 1.0],
+            [0.1, 5.0, 0.2],
+            [0.0, 0.4, -2.2],
+        ] {
+            let mvp = camera(eye, [0.0; 3], 0.1, 20.0, w, h);
+            let (none, zn, _) = render(&mesh, &mvp, Cull::None);
+            let (back, zb, stats) = render(&mesh, &mvp, Cull::Back);
+            let covered = back.iter().filter(|p| **p != Rgb888::BLACK).count();
+            assert!(covered > 300, "{name} from {eye:?}: {covered} px");
+            assert!(stats.culled > 0, "{name} from {eye:?}: nothing culled");
+            // A pixel may differ only where a back face drawn earlier has the
+            // same u16 depth as the front face (a tie at a silhouette edge,
+            // which less-than gives to the first drawn): the depth is then
+            // equal in both frames. A back face drawn in front of the front
+            // faces (inward winding) shows as a smaller depth without culling.
+            let mut ties = 0;
+            for i in 0..w * h {
+                if none[i] != back[i] {
+                    assert_eq!(
+                        zn[i], zb[i],
+                        "{name} from {eye:?}: pixel {i} not a depth tie"
+                    );
+                    ties += 1;
+                }
+            }
+            assert!(
+                ties * 500 <= covered,
+                "{name} from {eye:?}: {ties} ties of {covered} pixels"
+            );
+        }
+    }
+}
+
+/// Records, per triangle, its corners' range of each varying and counts the
+/// shaded pixels whose varyings fall outside it.
+struct RangeProbe {
+    range: core::cell::Cell<[[i32; 2]; 2]>,
+    shaded: core::cell::Cell<u32>,
+    outside: core::cell::Cell<u32>,
+}
+impl Shader<2> for RangeProbe {
+    type Color = Rgb888;
+    fn triangle(&self, c: &[Corner; 3]) -> [[i32; 2]; 3] {
+        let v = c.map(|c| [(c.uv[0] * 65536.0) as i32, (c.uv[1] * 65536.0) as i32]);
+        let r = [0, 1].map(|k| {
+            [
+                v[0][k].min(v[1][k]).min(v[2][k]),
+                v[0][k].max(v[1][k]).max(v[2][k]),
+            ]
+        });
+        self.range.set(r);
+        v
+    }
+    fn shade(&self, v: &[i32; 2]) -> Rgb888 {
+        let r = self.range.get();
+        self.shaded.set(self.shaded.get() + 1);
+        if (0..2).any(|k| v[k] < r[k][0] || v[k] > r[k][1]) {
+            self.outside.set(self.outside.get() + 1);
+        }
+        Rgb888::WHITE
+    }
+}
+
+/// No varying leaves its triangle's corner range, in any mode: a 255 x 255
+/// cell grid seen from 20 units (cells far under a pixel, 1/h different at
+/// the corners), and random slivers under 1/256 px thin.
+#[test]
+fn varyings_stay_within_their_corners() {
+    let (w, h) = (64usize, 48usize);
+    let n = 255usize;
+    let (mut gpos, mut guv, mut gtri) = (Vec::new(), Vec::new(), Vec::new());
+    for j in 0..=n {
+        for i in 0..=n {
+            let (x, z) = (
+                i as f32 / n as f32 * 20.0 - 10.0,
+                j as f32 / n as f32 * 20.0 - 10.0,
+            );
+            gpos.push([x, 0.0, z]);
+            guv.push([x * 15.0, z * 15.0]);
+        }
+    }
+    for j in 0..n {
+        for i in 0..n {
+            let a = (j * (n + 1) + i) as u16;
+            let (b, c) = (a + 1, a + n as u16 + 1);
+            gtri.push([a, c, b]);
+            gtri.push([b, c, c + 1]);
+        }
+    }
+    let grid = Mesh::new(&gpos, &gtri).unwrap().with_uvs(&guv).unwrap();
+    let mut rng = Rng(99);
+    let mut pos = Vec::new();
+    let mut uv = Vec::new();
+    let mut tris = Vec::new();
+    for i in 0..400u16 {
+        let (x, y) = (rng.f(0.0, 64.0), rng.f(0.0, 48.0));
+        let (dx, dy) = (rng.f(-30.0, 30.0), rng.f(-30.0, 30.0));
+        let t = rng.f(0.0, 0.004);
+        let hs = [rng.f(0.3, 3.0), rng.f(0.3, 3.0), rng.f(0.3, 3.0)];
+        pos.push(premul(x, y, hs[0]));
+        pos.push(premul(x + dx, y + dy, hs[1]));
+        pos.push(premul(x + dx * 0.5 - dy * t, y + dy * 0.5 + dx * t, hs[2]));
+        for _ in 0..3 {
+            uv.push([rng.f(-50.0, 50.0), rng.f(-50.0, 50.0)]);
+        }
+        tris.push([3 * i, 3 * i + 1, 3 * i + 2]);
+    }
+    let slivers = Mesh::new(&pos, &tris).unwrap().with_uvs(&uv).unwrap();
+    let grid_mvp = camera([0.0, 8.0, 18.0], [0.0; 3], 0.5, 100.0, w, h);
+    for (name, mesh, mvp) in [
+        ("grid", grid, grid_mvp),
+        ("slivers", slivers, pixel_mvp(w, h)),
+    ] {
+        for interp in Interp::ALL {
+            let probe = RangeProbe {
+                range: Default::default(),
+                shaded: Default::default(),
+                outside: Default::default(),
+            };
+            let mut px = vec![Rgb888::BLACK; w * h];
+            let mut fb = Framebuffer::new(&mut px, w, h, w).unwrap();
+            let opts = DrawOptions::new(interp, Cull::None);
+            draw(&mut fb, &mesh, &mvp, &probe, &opts);
+            assert!(
+                probe.shaded.get() > 100,
+                "{name} {interp:?}: {} px",
+                probe.shaded.get()
+            );
+            assert_eq!(
+                probe.outside.get(),
+                0,
+                "{name} {interp:?}: {} of {} pixels outside their corners' range",
+                probe.outside.get(),
+                probe.shaded.get()
+            );
+        }
+    }
+}
+
+/// The UV sphere is watertight seen up close (seam and poles included):
+/// drawn triangle by triangle, no pixel is covered twice and none is missed.
+#[test]
+fn uv_sphere_close_up_is_watertight() {
+    let (w, h) = (160usize, 120usize);
+    let sphere = MeshBuf::<561, 1024>::uv_sphere(32, 16).unwrap();
+    let mesh = sphere.mesh().unwrap();
+    // Close to the seam (theta = 0, the +x side) and to each pole.
+    for eye in [
+        [1.0002, 0.0, 0.0],
+        [1.0005, 0.1, 0.0001],
+        [0.0001, 1.0002, 0.00005],
+        [0.00005, -1.0003, -0.0001],
+    ] {
+        let mvp = camera(eye, [0.0; 3], 0.00001, 10.0, w, h);
+        for cull in [Cull::Back, Cull::None] {
+            let cov = coverage(&mesh, &mvp, w, h, cull);
+            // This close the sphere fills the view (its horizon is 50 degrees
+            // or more off axis): every pixel is covered by one front face
+            // (and, without culling, one back face).
+            let expect = if cull == Cull::Back { 1 } else { 2 };
+            let missed = cov.iter().filter(|&&c| c < expect).count();
+            let twice = cov.iter().filter(|&&c| c > expect).count();
+            assert_eq!(
+                (missed, twice),
+                (0, 0),
+                "eye {eye:?} {cull:?}: pixels missed, drawn twice"
+            );
+        }
+    }
+}
+
+/// The public stage functions check their input: window vertices beyond
+/// the subpixel range, unsnapped coordinates past 2^14 px and depths
+/// outside the u16 range are skipped, without overflow (this runs with
+/// debug assertions).
+#[test]
+fn stage_functions_skip_what_the_vertex_stage_cannot_produce() {
+    use crate::setup::{ATTR_FINE_LIMIT, SUBPIXEL_LIMIT, Skip, bounds, setup};
+    use crate::vertex::{Viewport, WinVertex};
+    let vp = Viewport::new(64, 48);
+    let v = |x: i32, y: i32, fx: i32, fy: i32, z: i32| WinVertex {
+        x,
+        y,
+        fx,
+        fy,
+        z,
+        inv_h: 1.0,
+        var: [0i32; 1],
+    };
+    let ok = [
+        v(0, 0, 0, 0, 0),
+        v(5000, 0, 5000 << 8, 0, 0),
+        v(0, 5000, 0, 5000 << 8, 0),
+    ];
+    assert!(setup([&ok[0], &ok[1], &ok[2]], Cull::None, true, &vp, (0, 47)).is_ok());
+    for bad in [
+        v(i32::MAX, 0, 0, 0, 0),
+        v(i32::MIN, i32::MIN, 0, 0, 0),
+        v(SUBPIXEL_LIMIT, 0, 0, 0, 0),
+        v(0, 0, ATTR_FINE_LIMIT, 0, 0),
+        v(0, 0, 0, i32::MIN, 0),
+        v(0, 0, 0, 0, -1),
+        v(0, 0, 0, 0, i32::MAX),
+    ] {
+        let r = setup([&bad, &ok[1], &ok[2]], Cull::None, true, &vp, (0, 47));
+        assert_eq!(r.err(), Some(Skip::Offscreen), "{bad:?}");
+    }
+    let huge = [(i32::MAX, i32::MAX), (i32::MIN, 0), (0, i32::MIN)];
+    assert_eq!(
+        bounds(huge, Cull::None, &vp, (0, 47)).err(),
+        Some(Skip::Offscreen)
+    );
+}
