@@ -42,10 +42,21 @@ pub struct Sampler<'a, C> {
     pub(super) u: Axis,
     pub(super) v: Axis,
     pub(super) origin: Origin,
-    /// Power-of-two table with repeat on both axes: `(log2 width, log2 height)`.
-    /// Decided when the sampler is made; the per-pixel code then masks and
-    /// shifts instead of dispatching on the wrap mode.
-    pub(super) pow2_repeat: Option<(u32, u32)>,
+    /// Power-of-two table with repeat on both axes. Decided when the
+    /// sampler is made; the per-pixel code then masks and shifts instead of
+    /// dispatching on the wrap mode.
+    pub(super) pow2_repeat: Option<Pow2<'a, C>>,
+}
+
+/// A power-of-two table with repeat on both axes, as the fast paths use it.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Pow2<'a, C> {
+    /// The `2^(lw + lh)` texels, exactly.
+    pub(super) table: &'a [C],
+    /// log2 of the width.
+    pub(super) lw: u32,
+    /// log2 of the height.
+    pub(super) lh: u32,
 }
 
 impl<'a, C: Texel> Sampler<'a, C> {
@@ -64,8 +75,14 @@ impl<'a, C: Texel> Sampler<'a, C> {
     /// The same with wraps `u` (horizontal) and `v` (vertical).
     pub fn wrap(self, u: Wrap, v: Wrap) -> Self {
         let t = self.texture;
-        let pow2_repeat = (u == Wrap::Repeat && v == Wrap::Repeat && t.is_pow2())
-            .then(|| (t.width.trailing_zeros(), t.height.trailing_zeros()));
+        let (lw, lh) = (t.width.trailing_zeros(), t.height.trailing_zeros());
+        let pow2_repeat = if u == Wrap::Repeat && v == Wrap::Repeat && t.is_pow2() {
+            t.texels
+                .get(..(t.width as usize) * (t.height as usize))
+                .map(|table| Pow2 { table, lw, lh })
+        } else {
+            None
+        };
         Sampler {
             u: Axis::new(t.width, u),
             v: Axis::new(t.height, v),
@@ -78,7 +95,7 @@ impl<'a, C: Texel> Sampler<'a, C> {
     #[inline(always)]
     fn index(&self, i: i32, j: i32) -> usize {
         match self.pow2_repeat {
-            Some((lw, lh)) => {
+            Some(Pow2 { lw, lh, .. }) => {
                 let x = i as u32 & ((1 << lw) - 1);
                 let y = j as u32 & ((1 << lh) - 1);
                 ((y << lw) | x) as usize
@@ -147,12 +164,14 @@ impl<'a, C: Texel> Sampler<'a, C> {
         let gw = F::weight((t & FRAC_MASK) as u32);
         let tex = &self.texture;
         let (c00, c10, c01, c11) = match self.pow2_repeat {
-            Some((lw, lh)) => {
+            Some(Pow2 { lw, lh, .. }) => {
                 let (mw, mh) = ((1u32 << lw) - 1, (1u32 << lh) - 1);
                 let (y0, y1) = ((j as u32 & mh) << lw, ((j + 1) as u32 & mh) << lw);
                 let (x0, x1) = (i as u32 & mw, (i + 1) as u32 & mw);
                 // The table is 2^(lw + lh) texels: indices masked with its
-                // last one (a no-op) are in bounds, with no check per texel.
+                // last one (a no-op) are in bounds, with no check per texel
+                // (slicing it here tells the compiler its length; in a span
+                // loop the slicing is hoisted).
                 let n = 1usize << (lw + lh);
                 match tex.texels.get(..n) {
                     Some(table) => {

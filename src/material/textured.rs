@@ -6,7 +6,7 @@ use core::marker::PhantomData;
 use embedded_graphics_core::pixelcolor::{PixelColor, Rgb888};
 
 use super::filter::{Bilinear, Filter, Hermite, Nearest};
-use super::sampler::Sampler;
+use super::sampler::{Pow2, Sampler};
 use super::texture::{FILTERED_FRAC_BITS, TEXEL_FRAC_BITS, Texel, TexelCoord, rgb888};
 use crate::formats::{DEPTH_FINE_BITS, DepthFine, Step};
 use crate::{Corner, Shader};
@@ -171,10 +171,7 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
         dz: i32,
     ) {
         let t = &self.sampler.texture;
-        let (Some((lw, lh)), Some(table)) = (
-            self.sampler.pow2_repeat,
-            t.texels.get(..(t.width as usize) * (t.height as usize)),
-        ) else {
+        let Some(Pow2 { table, lw, .. }) = self.sampler.pow2_repeat else {
             return nearest_span_general::<C, DEPTH>(self, pixels, depth, var, step, z, dz);
         };
         // The table has 2^(lw + lh) texels, so the row and column masks
@@ -184,7 +181,6 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
             return nearest_span_general::<C, DEPTH>(self, pixels, depth, var, step, z, dz);
         };
         let mw = (1u32 << lw) - 1;
-        let _ = lh;
         // 20.12 -> 16.16 (wrapping), half a 2^-12 unit up as the provided loop rounds.
         let texel_frac = 16 - TEXEL_FRAC_BITS;
         let start = |v: i32| ((v as u32) << texel_frac).wrapping_add(1 << (texel_frac - 1));
