@@ -45,6 +45,38 @@ impl Interp {
         Interp::Span32,
         Interp::Affine,
     ];
+
+    /// A short name, for tables and command lines.
+    ///
+    /// ```
+    /// assert_eq!(fixel::Interp::Span16.name(), "span16");
+    /// ```
+    pub const fn name(self) -> &'static str {
+        match self {
+            Interp::Perspective => "perspective",
+            Interp::Affine => "affine",
+            Interp::Span8 => "span8",
+            Interp::Span16 => "span16",
+            Interp::Span32 => "span32",
+        }
+    }
+
+    /// Pixels between exact values along a row: `None` per pixel,
+    /// `Some(u32::MAX)` for affine (the row's ends are affine too).
+    ///
+    /// ```
+    /// use fixel::Interp;
+    /// assert_eq!((Interp::Perspective.span_len(), Interp::Span8.span_len()), (None, Some(8)));
+    /// ```
+    pub const fn span_len(self) -> Option<u32> {
+        match self {
+            Interp::Perspective => None,
+            Interp::Affine => Some(u32::MAX),
+            Interp::Span8 => Some(8),
+            Interp::Span16 => Some(16),
+            Interp::Span32 => Some(32),
+        }
+    }
 }
 
 /// `floor(value / den)` as `value` steps by a constant each row: the quotient

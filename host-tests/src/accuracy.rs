@@ -4,7 +4,7 @@
 //! docs/accuracy.md (`cargo run --release -p fixel-host-tests --bin accuracy`)
 //! and a speed-against-error report.
 
-use crate::core::{Geometry, render, span_len, uv_from_texel_varyings};
+use crate::core::{Geometry, render, uv_from_texel_varyings};
 use crate::metrics::{Candidate, Comparison, TOL, Tolerances, compare, texel_diff};
 use crate::reference::clip::{ClipVertex, NATTR, clip_polygon};
 use crate::reference::raster::{is_top_left, orient, signed_area, to_window};
@@ -563,7 +563,7 @@ pub fn run(case: &Case) -> Outcome {
         };
         let n = match case.mode {
             Interp::Perspective | Interp::Affine => None,
-            m => span_len(m),
+            m => m.span_len(),
         };
         let wr = wraps(case.scene);
         let period = [0, 1].map(|k| wr[k].period(size[k]));
@@ -627,7 +627,7 @@ pub fn run_texture(
     };
     let n = match mode {
         Interp::Perspective | Interp::Affine => None,
-        m => span_len(m),
+        m => m.span_len(),
     };
     let period = [0, 1].map(|k| wrap[k].period(size[k]));
     let (w, h) = (size[0] as f64, size[1] as f64);

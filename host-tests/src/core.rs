@@ -140,18 +140,6 @@ pub fn ref_cull(c: Cull) -> reference::Cull {
     }
 }
 
-/// The span length of a mode in pixels (`None` for per pixel, `u32::MAX`
-/// for affine: one span per row).
-pub fn span_len(i: Interp) -> Option<u32> {
-    match i {
-        Interp::Perspective => None,
-        Interp::Affine => Some(u32::MAX),
-        Interp::Span8 => Some(8),
-        Interp::Span16 => Some(16),
-        Interp::Span32 => Some(32),
-    }
-}
-
 /// A pixel of the probe target: the varyings the core interpolated there,
 /// `None` where nothing was written.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,4 +1,4 @@
-//! Issue 15's cases: every bad size is an `Error` when a thing is made, and
+//! The size cases: every bad size is an `Error` when a thing is made, and
 //! nothing drawn can wrap a counter or write outside the declared
 //! rectangle. (The same size checks on a 32-bit `usize` run in the
 //! firmware's `limits` image under QEMU: examples/firmware/src/limits.rs.)

@@ -13,7 +13,7 @@ use fixel_bench::perf::error::{ErrorCtx, ModeError};
 use fixel_bench::perf::peers::{Peer, peer_image};
 use fixel_bench::perf::{
     self, FILTERS, Filter, Format, H, INTERPS, Mode, Runner, SceneId, Timing, W, all_modes,
-    filter_name, format_name, interp_name,
+    filter_name, format_name,
 };
 use fixel_host_tests::metrics::Comparison;
 use plotters::prelude::*;
@@ -617,7 +617,7 @@ fn markdown(
             let _ = writeln!(
                 s,
                 "| bilinear at most 1.6x nearest ({}, {}) | {b:.2} / {n:.2} = {:.2}x | {} |",
-                interp_name(i),
+                i.name(),
                 format_name(fmt),
                 b / n,
                 count(b / n <= 1.6)
@@ -625,7 +625,7 @@ fn markdown(
             let _ = writeln!(
                 s,
                 "| Hermite at most 1.2x bilinear ({}, {}) | {h:.2} / {b:.2} = {:.2}x | {} |",
-                interp_name(i),
+                i.name(),
                 format_name(fmt),
                 h / b,
                 count(h / b <= 1.2)
@@ -762,7 +762,7 @@ fn markdown(
                         s,
                         "| {} | {} | {} | {:.2} | {:.0} | {} | {} | {} | {} | {} | {uvm} | {uvp} | {span} |",
                         filter_name(f),
-                        interp_name(i),
+                        i.name(),
                         format_name(fmt),
                         r.timing.ns_per_px(),
                         r.timing.clear_ns / 1e3,
@@ -843,7 +843,7 @@ fn firmware_targets(s: &mut String, rows: &[Row], fwi: &FirmwareInfo<'_>) {
             s,
             "| {} {} | {a} | {b} | {c} | {d} | {e} | {g} |",
             filter_name(f),
-            interp_name(i)
+            i.name()
         );
     }
     let _ = writeln!(

@@ -72,11 +72,6 @@ pub fn reference_frame(scene: &PerfScene, filter: Filter) -> RefImage {
     s.render()
 }
 
-/// The span length of a mode (`None` per pixel, `u32::MAX` affine: the whole row).
-pub fn span_len(i: Interp) -> Option<u32> {
-    fixel_host_tests::core::span_len(i)
-}
-
 /// One draw call of a benchmark scene as the accuracy code's [`Geometry`]
 /// (same tables and `f32` matrix, back faces culled, depth on).
 pub fn draw_geometry(d: &DrawData) -> Geometry {
@@ -284,7 +279,10 @@ impl ErrorCtx {
         }
         let cand = candidate(&r.rgb(), r.coverage(), Some(self.uv[&key].clone()));
         // Affine: no span bound (measured as per pixel, bound 0).
-        let n = span_len(mode.interp).filter(|_| mode.interp != Interp::Affine);
+        let n = mode
+            .interp
+            .span_len()
+            .filter(|_| mode.interp != Interp::Affine);
         self.exact(mode.scene, mode.filter);
         if !self.info.contains_key(&(mode.scene, n)) {
             // The winner labels do not depend on the filter.

@@ -80,17 +80,6 @@ pub fn filter_name(f: Filter) -> &'static str {
     }
 }
 
-/// Short name of an interpolation mode.
-pub fn interp_name(i: Interp) -> &'static str {
-    match i {
-        Interp::Perspective => "perspective",
-        Interp::Affine => "affine",
-        Interp::Span8 => "span8",
-        Interp::Span16 => "span16",
-        Interp::Span32 => "span32",
-    }
-}
-
 /// Short name of a format.
 pub fn format_name(f: Format) -> &'static str {
     match f {
@@ -119,7 +108,7 @@ impl Mode {
             "{}/{}/{}/{}",
             self.scene.name(),
             filter_name(self.filter),
-            interp_name(self.interp),
+            self.interp.name(),
             format_name(self.format)
         )
     }
