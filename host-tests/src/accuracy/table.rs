@@ -1,0 +1,48 @@
+//! The figures table of docs/accuracy.md.
+
+use super::run::Outcome;
+use super::scenes::{filter_name, mode_name};
+
+/// The figures table (markdown) of docs/accuracy.md.
+pub fn table(outcomes: &[Outcome]) -> String {
+    let mut s = String::from(
+        "| scene | filter | mode | coverage mismatches (unexcused) | identical % | max abs (unexcused; contract) | PSNR dB | uv max | uv p99.9 | vs exact: uv max / magnified / span bound / excess |\n\
+         |---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for o in outcomes {
+        let c = &o.comparison;
+        let m = |a: [u8; 3]| a.iter().copied().max().unwrap_or(0);
+        let uv = if c.uv_samples > 0 {
+            (
+                format!("{:.5}", c.uv_max_texels),
+                format!("{:.5}", c.uv_p999_texels),
+            )
+        } else {
+            ("-".into(), "-".into())
+        };
+        let span = o.uv.map_or("-".into(), |sp| {
+            format!(
+                "{:.4} / {:.4} / {:.4} / {:+.4}",
+                sp.max_err, sp.max_err_magnified, sp.max_bound, sp.max_excess
+            )
+        });
+        let mc = o.max_abs_contract.iter().copied().fold(0.0, f64::max);
+        s.push_str(&format!(
+            "| {} | {} | {} | {} ({}) | {:.2} | {} ({}; {}) | {:.1} | {} | {} | {} |\n",
+            o.case.scene.name(),
+            filter_name(o.case.filter),
+            mode_name(o.case.mode),
+            c.coverage_mismatch,
+            c.coverage_mismatch_unexcused,
+            c.identical_pct,
+            m(c.max_abs),
+            m(c.max_abs_unexcused),
+            mc,
+            c.psnr,
+            uv.0,
+            uv.1,
+            span,
+        ));
+    }
+    s
+}
