@@ -17,7 +17,7 @@ pub use run::{
     Outcome, TexelFn, contract_failures, core_candidate, run, run_all, run_texture, texel_fn,
 };
 pub use scenes::{
-    Case, MODES, SIZE, Scene, all_cases, checker, filter_name, geometry, mode_name, random_colors,
+    Case, MODES, SIZE, Scene, all_cases, checker, filter_name, geometry, random_colors,
     ref_material, texture, wraps,
 };
 pub use table::table;

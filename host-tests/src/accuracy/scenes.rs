@@ -80,17 +80,6 @@ impl Scene {
 /// The interpolation modes, in the order of the tables.
 pub const MODES: [Interp; 5] = Interp::ALL;
 
-/// Short name of a mode.
-pub fn mode_name(i: Interp) -> &'static str {
-    match i {
-        Interp::Perspective => "perspective",
-        Interp::Affine => "affine",
-        Interp::Span8 => "span8",
-        Interp::Span16 => "span16",
-        Interp::Span32 => "span32",
-    }
-}
-
 /// Short name of a filter.
 pub fn filter_name(f: Option<Filter>) -> &'static str {
     match f {
@@ -119,7 +108,7 @@ impl Case {
             "{}-{}-{}",
             self.scene.name(),
             filter_name(self.filter),
-            mode_name(self.mode)
+            self.mode.name()
         )
     }
 }

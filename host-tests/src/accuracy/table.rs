@@ -1,7 +1,7 @@
 //! The figures table of docs/accuracy.md.
 
 use super::run::Outcome;
-use super::scenes::{filter_name, mode_name};
+use super::scenes::filter_name;
 
 /// The figures table (markdown) of docs/accuracy.md.
 pub fn table(outcomes: &[Outcome]) -> String {
@@ -31,7 +31,7 @@ pub fn table(outcomes: &[Outcome]) -> String {
             "| {} | {} | {} | {} ({}) | {:.2} | {} ({}; {}) | {:.1} | {} | {} | {} |\n",
             o.case.scene.name(),
             filter_name(o.case.filter),
-            mode_name(o.case.mode),
+            o.case.mode.name(),
             c.coverage_mismatch,
             c.coverage_mismatch_unexcused,
             c.identical_pct,
