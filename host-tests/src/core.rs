@@ -1,7 +1,7 @@
 //! Glue between the fixed-point core and the float reference: the same
 //! geometry drawn by both, a probe shader that records the core's
 //! interpolated varyings per pixel, and the core's frame as a
-//! [`Candidate`](crate::metrics::Candidate).
+//! [`Candidate`].
 
 use crate::metrics::Candidate;
 use crate::reference::{self, DrawCall, M4, RefMaterial, RefScene};

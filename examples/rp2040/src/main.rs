@@ -16,9 +16,12 @@
 use embedded_hal::delay::DelayNs;
 use embedded_hal::spi::MODE_0;
 use embedded_hal_bus::spi::ExclusiveDevice;
+use fixel::bins::draw_binned_cached;
 use fixel::material::{Texture, Unfiltered};
+use fixel::mode::{DepthTest, Span16};
 use fixel::pixelcolor::{Rgb565, RgbColor};
-use fixel::{Bins, Camera, Cull, DrawOptions, Framebuffer, Interp, Mat4, MeshBuf, draw_binned};
+use fixel::vertex::VertexCache;
+use fixel::{Bins, Camera, Cull, DrawOptions, Framebuffer, Mat4, MeshBuf};
 use mipidsi::interface::SpiInterface;
 use mipidsi::models::ST7789;
 use mipidsi::options::{ColorInversion, Orientation, Rotation};
@@ -132,7 +135,15 @@ fn run() -> Result<(), ()> {
     )
     .map_err(|_| ())?;
     let shader = Unfiltered::new(Texture::new(&TEXELS, TEX, TEX).map_err(|_| ())?.into());
-    let opts = DrawOptions::new(Interp::Span16, Cull::Back);
+    // The mode and the depth test fixed by type: only that path is linked.
+    let opts = DrawOptions {
+        interp: Span16,
+        cull: Cull::Back,
+        depth: DepthTest,
+    };
+    // The post-transform cache (32 entries, 1.3 KB: the cube has 24 vertices),
+    // kept here rather than on the stack of every draw.
+    let mut cache = VertexCache::<32>::new();
 
     // One band buffer and its depth: 320 x 16 x (2 + 2) bytes.
     let mut pixels = [Rgb565::BLACK; W * BAND];
@@ -144,8 +155,17 @@ fn run() -> Result<(), ()> {
             .view_projection()
             .mul(&Mat4::rotate_y(angle))
             .mul(&Mat4::rotate_x(0.5 * angle));
-        let bins = Bins::<'_, BANDS>::new(&mut bin_storage, &mesh, &mvp, &opts, W, H, BAND)
-            .map_err(|_| ())?;
+        let bins = Bins::<'_, BANDS>::new_cached(
+            &mut bin_storage,
+            &mut cache,
+            &mesh,
+            &mvp,
+            &opts,
+            W,
+            H,
+            BAND,
+        )
+        .map_err(|_| ())?;
         for band in 0..BANDS {
             let y0 = band * BAND;
             let rows = BAND.min(H - y0);
@@ -153,7 +173,7 @@ fn run() -> Result<(), ()> {
                 .and_then(|fb| fb.with_depth(&mut depth[..W * rows]))
                 .map_err(|_| ())?;
             fb.clear(Rgb565::BLACK);
-            draw_binned(&mut fb, &mesh, &mvp, &shader, &opts, &bins);
+            draw_binned_cached(&mut fb, &mut cache, &mesh, &mvp, &shader, &opts, &bins);
             // One window write for the whole band.
             fb.flush_to(&mut display).map_err(|_| ())?;
         }
