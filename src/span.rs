@@ -80,14 +80,16 @@ impl Interp {
 }
 
 /// `floor(value / den)` as `value` steps by a constant each row: the quotient
-/// and remainder are carried, so no divide happens per row.
+/// and remainder are carried, so no divide happens per row. The divisor is
+/// an edge's height in subpixels (under 2^24, the window coordinates being
+/// under 2^23), so the remainders are 32-bit; the quotients may not be.
 #[derive(Debug, Clone, Copy)]
 struct FloorDda {
     q: i64,
-    r: i64,
-    den: i64,
+    r: i32,
+    den: i32,
     step_q: i64,
-    step_r: i64,
+    step_r: i32,
 }
 
 impl FloorDda {
@@ -100,12 +102,17 @@ impl FloorDda {
         let (value, step, den) = (value >> 8, step >> 8, den >> 8);
         let (q, r) = floor_divmod(value, den);
         let (step_q, step_r) = floor_divmod(step, den);
+        // 0 <= r, step_r < den < 2^24: the narrowing is exact (checked in
+        // the fuzzer's build, which has debug assertions on).
+        debug_assert!(
+            den > 0 && den < 1 << 24 && (0..den).contains(&r) && (0..den).contains(&step_r)
+        );
         FloorDda {
             q,
-            r,
-            den,
+            r: r as i32,
+            den: den as i32,
             step_q,
-            step_r,
+            step_r: step_r as i32,
         }
     }
 
