@@ -9,7 +9,7 @@
 //! Every value depends only on the pixel and the triangle, never on where a
 //! band starts, so bands put together equal the full frame bit for bit.
 
-use crate::formats::{DEPTH_FINE_BITS, Step, mul_wrapping, step_from_fixed};
+use crate::formats::{DEPTH_FINE_BITS, Step, mul_iu, mul_wrapping, step_from_fixed};
 use crate::mode::Interpolation;
 use crate::setup::{Bary2, BaryFn, Edge, Sample, Triangle, bary_add};
 use crate::{Framebuffer, Shader};
@@ -273,9 +273,9 @@ const RECIP_SMALL: [u32; 32] = {
 fn step(a: i32, b: i32, shift: u32, n: usize) -> Step {
     let d = (i64::from(b) - i64::from(a)).clamp(i64::from(i32::MIN), i64::from(i32::MAX));
     let q = match n {
-        0 => d << (32 - shift),                  // d / 2^shift in 32.32
-        1 => d << 32,                            // d
-        _ => d * i64::from(RECIP_SMALL[n % 32]), // d / n in 32.32 (|d| < 2^31)
+        0 => d << (32 - shift),                     // d / 2^shift in 32.32
+        1 => d << 32,                               // d
+        _ => mul_iu(d as i32, RECIP_SMALL[n % 32]), // d / n in 32.32 (|d| < 2^31)
     };
     step_from_fixed(q, 32)
 }
