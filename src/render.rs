@@ -96,7 +96,7 @@ impl core::ops::AddAssign for Stats {
 /// Draws `mesh` transformed by `mvp` (projection * view * model) with
 /// `shader` into `fb`. Cannot fail: input that cannot be drawn is skipped
 /// and counted in the returned [`Stats`]. Keeps a post-transform cache of
-/// [`CACHE`] entries on its stack (2,304 bytes); [`draw_cached`] takes one
+/// [`CACHE`] entries on its stack (2,480 bytes); [`draw_cached`] takes one
 /// the caller owns instead.
 ///
 /// ```

@@ -139,7 +139,8 @@ fn floor_i32(x: f32) -> i32 {
 
 /// Entries of the post-transform cache [`draw`](crate::draw) keeps on its
 /// stack: grid and sphere meshes reuse each vertex within about one row of
-/// triangles, so 64 entries (36 bytes each, 2,304 bytes) catch most reuse.
+/// triangles, so 64 entries (36 bytes each; 2,480 bytes with the draw's transform,
+/// viewport and planes) catch most reuse.
 pub const CACHE: usize = 64;
 
 /// A vertex after the vertex stage (its clip position is recomputed by
@@ -160,7 +161,7 @@ pub struct Transformed {
 ///
 /// ```
 /// use fixel::vertex::VertexCache;
-/// // 2,304 bytes of static RAM instead of stack, for `draw_cached`.
+/// // 2,480 bytes of static RAM instead of stack, for `draw_cached`.
 /// static CACHE: std::sync::Mutex<VertexCache<64>> = std::sync::Mutex::new(VertexCache::new());
 /// assert_eq!(core::mem::size_of::<VertexCache<64>>(), 64 * 36 + 176);
 /// ```
