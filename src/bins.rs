@@ -7,12 +7,12 @@
 //! walks only the triangles of the band being drawn. The image is
 //! bit-identical to drawing every triangle.
 
-use crate::clip::{ClipVertex, Polygon, clip_into};
+use crate::clip::Polygon;
 use crate::mode::{DepthMode, Interpolation};
 use crate::render::{DrawOptions, Stats, draw_triangles};
 use crate::setup::{Cull, bounds_unchecked};
 use crate::target::MAX_SCREEN;
-use crate::vertex::{CACHE, VertexCache, VertexStage, to_window};
+use crate::vertex::{CACHE, VertexCache, VertexStage, fan};
 use crate::{Error, Framebuffer, Mat4, Mesh, Shader};
 
 /// Per-band triangle lists of one draw call, in caller-supplied storage,
@@ -275,35 +275,20 @@ fn clipped_rows<const K: usize>(
     cull: Cull,
     screen: (i32, i32),
 ) -> Option<(i32, i32)> {
-    if codes[0] | codes[1] | codes[2] == 0 {
-        return None;
-    }
     let mut poly: Polygon<0> = Polygon::new();
-    for i in idx {
-        let _ = poly.push(ClipVertex {
-            pos: stage.clip_pos(i),
-            var: [],
-        });
-    }
-    if !clip_into(stage.planes(), codes, &mut poly) {
+    if !stage.clip(idx, codes, [[]; 3], &mut poly) {
         return None;
     }
     let vp = *stage.viewport();
-    let mut win: heapless::Vec<(i32, i32), 9> = heapless::Vec::new();
-    for v in &poly {
-        let w = to_window(v, &vp)?;
-        let _ = win.push((w.x, w.y));
-    }
-    let (&first, rest) = win.split_first()?;
+    // (A polygon with a corner that does not divide hands over no piece.)
     let mut rows: Option<(i32, i32)> = None;
-    for pair in rest.windows(2) {
-        if let [b, c] = *pair
-            && let Ok(bounds) = bounds_unchecked([first, b, c], cull, &vp, screen)
-        {
+    fan(&poly, &vp, |[a, b, c]| {
+        let p = [(a.x, a.y), (b.x, b.y), (c.x, c.y)];
+        if let Ok(bounds) = bounds_unchecked(p, cull, &vp, screen) {
             let (lo, hi) = bounds.rows;
             rows = Some(rows.map_or((lo, hi), |(a, b)| (a.min(lo), b.max(hi))));
         }
-    }
+    });
     rows
 }
 

@@ -104,9 +104,6 @@ pub fn clip_coded<const N: usize>(
     tri: &[ClipVertex<N>; 3],
     codes: [u8; 3],
 ) -> Clipped<N> {
-    if codes.contains(&NOT_FINITE) || codes[0] & codes[1] & codes[2] != 0 {
-        return Clipped::Outside;
-    }
     if codes[0] | codes[1] | codes[2] == 0 {
         return Clipped::Inside;
     }
@@ -122,19 +119,19 @@ pub fn clip_coded<const N: usize>(
 }
 
 /// [`clip_coded`] in place, for the triangle in `poly` (its corners'
-/// outcodes `codes`) with a corner outside some plane: false when nothing
-/// is left. Out of line: its polygon buffer lives on the stack only while
-/// it runs.
+/// outcodes `codes`): false when nothing is left, or when no corner is
+/// outside any plane (nothing to clip). Out of line: its polygon buffer
+/// lives on the stack only while it runs.
 #[inline(never)]
 pub(crate) fn clip_into<const N: usize>(
     planes: &Planes,
     codes: [u8; 3],
     out: &mut Polygon<N>,
 ) -> bool {
-    if codes.contains(&NOT_FINITE) || codes[0] & codes[1] & codes[2] != 0 {
+    let any = codes[0] | codes[1] | codes[2];
+    if any == 0 || codes.contains(&NOT_FINITE) || codes[0] & codes[1] & codes[2] != 0 {
         return false;
     }
-    let any = codes[0] | codes[1] | codes[2];
     for plane in 0..6 {
         if any & (1 << plane) == 0 {
             continue;

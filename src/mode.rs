@@ -6,7 +6,7 @@
 //! marker types here decide by type: a draw with
 //! `DrawOptions { interp: Span16, depth: DepthTest, .. }` is compiled for
 //! that one combination, and the code of the others is never linked. On a
-//! Cortex-M that is the difference between about 30 and 13 KB of fixel code
+//! Cortex-M that is the difference between about 33 and 15 KB of fixel code
 //! (see the README's budgets). The bits drawn are the same either way.
 //!
 //! ```

@@ -1,12 +1,12 @@
 //! Draw calls: a mesh, a transform and a shader into a framebuffer, through
 //! the stages in order — vertex, clip, set-up, span, shade, target.
 
-use crate::clip::{ClipVertex, Polygon, clip_into};
+use crate::clip::Polygon;
 use crate::mesh::MeshTriangle;
 use crate::mode::{AnyDepth, DepthMode, Interpolation};
 use crate::setup::{Bounds, Cull, Skip, bounds_unchecked, setup_unchecked};
 use crate::span::{Interp, raster};
-use crate::vertex::{CACHE, VertexCache, VertexStage, Viewport, WinVertex, to_window};
+use crate::vertex::{CACHE, VertexCache, VertexStage, Viewport, WinVertex, fan};
 use crate::{Framebuffer, Mat4, Mesh, Shader};
 
 /// Options of a draw call, fixed for all its triangles. `I` and `D` choose
@@ -280,28 +280,18 @@ fn clipped<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool, co
     opts: &DrawOptions<I, ()>,
     stats: &mut Stats,
 ) {
-    let var = varyings(shader, t);
-    // (All corners inside but not divisible, h 0 or huge, also lands here
-    // with no outcode bit: nothing to draw.)
     let mut poly = Polygon::new();
-    for (&i, var) in t.indices().iter().zip(var) {
-        let _ = poly.push(ClipVertex {
-            pos: stage.clip_pos(i),
-            var,
-        });
-    }
-    if codes[0] | codes[1] | codes[2] == 0 || !clip_into(stage.planes(), codes, &mut poly) {
+    if !stage.clip(t.indices(), codes, varyings(shader, t), &mut poly) {
         stats.clipped_away += 1;
         return;
     }
-    fan::<S, N, I, DEPTH>(fb, &poly, stage.viewport(), shader, opts, stats);
+    fan_pieces::<S, N, I, DEPTH>(fb, &poly, stage.viewport(), shader, opts, stats);
 }
 
-/// Draws a clipped polygon as a fan from its first corner. Every corner
-/// must divide, or nothing is drawn; each is divided again as the fan
-/// reaches it (the same bits, and no array of window vertices on the stack).
+/// Draws a clipped polygon as a fan ([`fan`]), each piece whose bounds
+/// pass set up and rasterized.
 #[inline(never)]
-fn fan<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool>(
+fn fan_pieces<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool>(
     fb: &mut Framebuffer<'_, S::Color>,
     poly: &Polygon<N>,
     vp: &Viewport,
@@ -309,27 +299,16 @@ fn fan<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool>(
     opts: &DrawOptions<I, ()>,
     stats: &mut Stats,
 ) {
-    let win = |v: &ClipVertex<N>| to_window(v, vp);
-    let (Some(first), true) = (
-        poly.first().and_then(win),
-        poly.iter().all(|v| win(v).is_some()),
-    ) else {
-        stats.clipped_away += 1;
-        return;
-    };
     let band = band_of(fb);
-    let mut prev: Option<WinVertex<N>> = None;
-    for c in poly.iter().skip(1).filter_map(win) {
-        if let Some(b) = prev {
-            let p = [(first.x, first.y), (b.x, b.y), (c.x, c.y)];
-            match bounds_unchecked(p, opts.cull, vp, band) {
-                Ok(bounds) => {
-                    piece::<S, N, I, DEPTH>(fb, [&first, &b, &c], bounds, shader, opts, stats)
-                }
-                Err(skip) => stats.count(skip),
-            }
+    let divided = fan(poly, vp, |[a, b, c]| {
+        let p = [(a.x, a.y), (b.x, b.y), (c.x, c.y)];
+        match bounds_unchecked(p, opts.cull, vp, band) {
+            Ok(bounds) => piece::<S, N, I, DEPTH>(fb, [a, b, c], bounds, shader, opts, stats),
+            Err(skip) => stats.count(skip),
         }
-        prev = Some(c);
+    });
+    if !divided {
+        stats.clipped_away += 1;
     }
 }
 

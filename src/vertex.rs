@@ -3,7 +3,7 @@
 //! divide to snapped window coordinates — once per vertex while it stays in
 //! a small post-transform cache.
 
-use crate::clip::{ClipVertex, Planes};
+use crate::clip::{ClipVertex, Planes, Polygon, clip_into};
 use crate::fmath;
 use crate::formats::{ATTR_ONE, AttrCoord, DEPTH_FRAC_BITS, DepthQ, SUBPIXEL_ONE, Subpixel};
 use crate::setup::SUBPIXEL_LIMIT;
@@ -118,6 +118,33 @@ fn window(pos: &[f32; 4], vp: &Viewport) -> Option<WinVertex<0>> {
     })
 }
 
+/// Divides the corners of a clipped polygon and hands `each` the triangles
+/// of a fan from its first corner, in order. Every corner must divide, or
+/// nothing is handed and the answer is false. Each corner is divided again
+/// as the fan reaches it (the same bits, and no array of window vertices on
+/// the stack). The draw and the binning both walk clipped triangles here.
+pub(crate) fn fan<const N: usize>(
+    poly: &Polygon<N>,
+    vp: &Viewport,
+    mut each: impl FnMut([&WinVertex<N>; 3]),
+) -> bool {
+    let win = |v: &ClipVertex<N>| to_window(v, vp);
+    let (Some(first), true) = (
+        poly.first().and_then(win),
+        poly.iter().all(|v| win(v).is_some()),
+    ) else {
+        return false;
+    };
+    let mut prev: Option<WinVertex<N>> = None;
+    for c in poly.iter().skip(1).filter_map(win) {
+        if let Some(b) = prev {
+            each([&first, &b, &c]);
+        }
+        prev = Some(c);
+    }
+    true
+}
+
 /// Cores with a floating-point unit (the `eabihf` Cortex-M, x86, AArch64).
 const HARD_FLOAT: bool = cfg!(any(
     target_abi = "eabihf",
@@ -156,7 +183,7 @@ pub struct Transformed {
 /// The post-transform cache of a draw call, direct-mapped by vertex index,
 /// in storage the caller owns: `K` entries of 36 bytes (`K` a power of two;
 /// another `K` fails to compile), and the draw's transform, viewport and
-/// clip planes (180 bytes), which then stay off the stack too. A draw
+/// clip planes (176 bytes), which then stay off the stack too. A draw
 /// resets it, so one cache serves any number of draws, one at a time.
 ///
 /// ```
@@ -243,6 +270,26 @@ impl<'m, 'c, const K: usize> VertexStage<'m, 'c, K> {
     /// The clip planes.
     pub fn planes(&self) -> &Planes {
         &self.cache.planes
+    }
+
+    /// Triangle `idx` (outcodes `codes`, varyings `var`) clipped into
+    /// `poly`: false when nothing is left to draw (outside a plane, or
+    /// inside every plane yet not divisible, `h` 0 or huge).
+    pub(crate) fn clip<const N: usize>(
+        &self,
+        idx: [u16; 3],
+        codes: [u8; 3],
+        var: [[i32; N]; 3],
+        poly: &mut Polygon<N>,
+    ) -> bool {
+        poly.clear();
+        for (i, var) in idx.into_iter().zip(var) {
+            let _ = poly.push(ClipVertex {
+                pos: self.clip_pos(i),
+                var,
+            });
+        }
+        clip_into(&self.cache.planes, codes, poly)
     }
 
     /// Clip coordinates `(x, y, z, h)` of vertex `i` (computed anew: only
