@@ -120,27 +120,28 @@ fn window(pos: &[f32; 4], vp: &Viewport) -> Option<WinVertex<0>> {
 
 /// Divides the corners of a clipped polygon and hands `each` the triangles
 /// of a fan from its first corner, in order. Every corner must divide, or
-/// nothing is handed and the answer is false. Each corner is divided again
-/// as the fan reaches it (the same bits, and no array of window vertices on
-/// the stack). The draw and the binning both walk clipped triangles here.
+/// nothing is handed and the answer is false. The draw and the binning both
+/// walk clipped triangles here.
 pub(crate) fn fan<const N: usize>(
     poly: &Polygon<N>,
     vp: &Viewport,
     mut each: impl FnMut([&WinVertex<N>; 3]),
 ) -> bool {
-    let win = |v: &ClipVertex<N>| to_window(v, vp);
-    let (Some(first), true) = (
-        poly.first().and_then(win),
-        poly.iter().all(|v| win(v).is_some()),
-    ) else {
-        return false;
-    };
-    let mut prev: Option<WinVertex<N>> = None;
-    for c in poly.iter().skip(1).filter_map(win) {
-        if let Some(b) = prev {
-            each([&first, &b, &c]);
+    let mut win: heapless::Vec<WinVertex<N>, 9> = heapless::Vec::new();
+    for v in poly {
+        match to_window(v, vp) {
+            Some(w) => {
+                let _ = win.push(w);
+            }
+            None => return false,
         }
-        prev = Some(c);
+    }
+    if let Some((first, rest)) = win.split_first() {
+        for pair in rest.windows(2) {
+            if let [b, c] = pair {
+                each([first, b, c]);
+            }
+        }
     }
     true
 }
