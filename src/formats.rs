@@ -97,10 +97,13 @@ pub fn recip_norm(x: u32) -> u32 {
         // 32 x 32 -> 64-bit products only (one `umull` each on Cortex-M3+).
         let xy = (mul_uu(x, y) >> 32) as u32;
         let e = (1u32 << 31).wrapping_sub(xy);
-        y = (mul_uu(y, e) >> 30).min(u64::from(u32::MAX)) as u32;
+        // Under 2^31 after each step, for every x (checked exhaustively
+        // over [2^31, 2^32): Newton's step never overshoots 2^62 / x by
+        // more than its truncation), so the narrowing keeps every bit.
+        y = (mul_uu(y, e) >> 30) as u32;
     }
-    // y ~ 2^62 / x; one more bit for 2^63 / x.
-    (u64::from(y) << 1).min(u64::from(u32::MAX)) as u32
+    // y ~ 2^62 / x < 2^31; one more bit for 2^63 / x.
+    y << 1
 }
 
 /// `a * b`, exact: one `smull` where the core has a 32 x 32 -> 64-bit
@@ -198,6 +201,21 @@ fn shr_low32_halves(x: i64, s: u32) -> i32 {
     } else {
         ((lo >> s) | ((hi as u32) << (32 - s))) as i32
     }
+}
+
+/// `(x >> s) as i32` for `s < 32`, from the two 32-bit halves: four
+/// instructions on Cortex-M3 and up, where a 64-bit shift by a variable
+/// amount takes seven.
+///
+/// ```
+/// assert_eq!(fixel::formats::shr_low32_short(-1 << 40, 31), -512);
+/// assert_eq!(fixel::formats::shr_low32_short(0x1234_5678_9abc_def0, 0), 0x9abc_def0_u32 as i32);
+/// ```
+#[inline(always)]
+pub fn shr_low32_short(x: i64, s: u32) -> i32 {
+    let (lo, hi) = (x as u32, (x >> 32) as u32);
+    let s = s & 31;
+    ((lo >> s) | ((hi << 1) << (31 - s))) as i32
 }
 
 /// `x.leading_zeros()`: on ARMv6-M (no `CLZ`) a five-step binary search
@@ -363,6 +381,9 @@ mod tests {
                     "{wide} >> {s}"
                 );
             }
+            for s in [0, 1, 5, 17, 30, 31] {
+                assert_eq!(shr_low32_short(wide, s), (wide >> s) as i32);
+            }
             assert_eq!(clz_search(a as u32), (a as u32).leading_zeros());
             assert_eq!(mul_ii_halves(a, b), i64::from(a) * i64::from(b), "{a} {b}");
             assert_eq!(
@@ -388,6 +409,9 @@ mod tests {
             x += 9973;
         }
         assert!(worst <= 4, "worst {worst}");
+        // The steps' narrowing is exact: no result reaches 2^32 - 1, which
+        // a clamp would have produced.
+        assert!(recip_norm(1 << 31) < u32::MAX && recip_norm(u32::MAX) > (1 << 31) - 8);
         let last = u64::from(recip_norm(u32::MAX));
         assert!(last.abs_diff((1u64 << 63) / u64::from(u32::MAX)) <= 4);
     }

@@ -18,6 +18,7 @@
 use crate::formats::{
     ATTR_BITS, ATTR_ONE, BARY_BITS, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS, Recip,
     SUBPIXEL_BITS, SUBPIXEL_ONE, clz, mul_ii, mul_iu, mul_wrapping, recip_norm, shr_low32,
+    shr_low32_short,
 };
 use crate::vertex::{Viewport, WinVertex};
 
@@ -485,7 +486,8 @@ impl<const N: usize> Triangle<N> {
         let mut var = self.var0;
         if N > 0 {
             // Weights times 1/h (0.24): |lam w| < 2^55, so each fits an i32.
-            let pw = |lam: i32, w: u32| (mul_iu(lam, w) >> PERSP_BITS) as i32;
+            // (w <= 2^24: a signed product, one `smull`.)
+            let pw = |lam: i32, w: u32| (mul_ii(lam, w as i32) >> PERSP_BITS) as i32;
             // (Wraps only far beyond the triangle, where no pixel is drawn.)
             let p0 = pw(ONE.wrapping_sub(b1).wrapping_sub(b2), self.w[0]);
             let p1 = pw(b1, self.w[1]);
@@ -501,8 +503,18 @@ impl<const N: usize> Triangle<N> {
                 // (beyond the triangle the value wraps; the clamp below
                 // keeps it in range).
                 let num = mul_ii(p1, self.dvar[0][k]).wrapping_add(mul_ii(p2, self.dvar[1][k]));
-                let t = (self.bits[k] + 2).saturating_sub(l);
-                let q = shr_low32(mul_iu(shr_low32(num, t), r), 62 - t - l);
+                let bits = self.bits[k];
+                let q = if l <= bits + 2 && bits <= 28 {
+                    // The common case, as below with t = bits + 2 - l < 31
+                    // and a total shift 60 - bits >= 32: the product's
+                    // high word, shifted (`shr_low32` of the same values).
+                    let t = bits + 2 - l;
+                    let n = shr_low32_short(num, t);
+                    ((mul_ii(n, r as i32) >> 32) as i32) >> (28 - bits)
+                } else {
+                    let t = (bits + 2).saturating_sub(l);
+                    shr_low32(mul_iu(shr_low32(num, t), r), 62 - t - l)
+                };
                 // The clamp to the corners' range only acts beyond the
                 // triangle's unsnapped edges (pixels the snap adds); max and
                 // min rather than `clamp`, which has a panic path.

@@ -171,7 +171,7 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
         dz: i32,
     ) {
         let t = &self.sampler.texture;
-        let Some(Pow2 { table, lw, .. }) = self.sampler.pow2_repeat else {
+        let Some(Pow2 { table, lw, lh }) = self.sampler.pow2_repeat else {
             return nearest_span_general::<C, DEPTH>(self, pixels, depth, var, step, z, dz);
         };
         // The table has 2^(lw + lh) texels, so the row and column masks
@@ -180,35 +180,73 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
         let Some(last) = table.len().checked_sub(1) else {
             return nearest_span_general::<C, DEPTH>(self, pixels, depth, var, step, z, dz);
         };
-        let mw = (1u32 << lw) - 1;
         // 20.12 -> 16.16 (wrapping), half a 2^-12 unit up as the provided loop rounds.
         let texel_frac = 16 - TEXEL_FRAC_BITS;
         let start = |v: i32| ((v as u32) << texel_frac).wrapping_add(1 << (texel_frac - 1));
-        let (mut u, mut v) = (start(var[0]), start(var[1]));
+        let (u, v) = (start(var[0]), start(var[1]));
         let (du, dv) = ((step[0] >> 28) as u32, (step[1] >> 28) as u32);
-        let fallback = t.fallback;
-        let texel = |u: u32, v: u32| {
-            let i = (((v >> 16) << lw) | ((u >> 16) & mw)) as usize & last;
-            table.get(i).copied().unwrap_or(fallback)
-        };
-        if DEPTH {
-            let mut z = z;
-            for (p, d) in pixels.iter_mut().zip(depth.iter_mut()) {
-                let zz = (z >> DEPTH_FINE_BITS) as u16;
-                if zz < *d {
-                    *d = zz;
-                    *p = texel(u, v);
-                }
-                u = u.wrapping_add(du);
-                v = v.wrapping_add(dv);
-                z = z.wrapping_add(dz as u32);
-            }
+        let mw = (1u32 << lw) - 1;
+        if lw + lh <= 16 {
+            // `v` times the width (exact modulo 2^32): the low `lh` bits of
+            // its whole part are the index's row bits, in place, so a texel
+            // is two masks, an `or` and a load.
+            let (v, dv) = (v << lw, dv << lw);
+            let texel = |u: u32, v: u32| {
+                // v's row bits with u's column bits in the low `lw`.
+                let i = (v >> 16) ^ (((v >> 16) ^ (u >> 16)) & mw);
+                let i = i as usize & last;
+                table.get(i).copied().unwrap_or(t.fallback)
+            };
+            nearest_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
         } else {
-            for p in pixels.iter_mut() {
+            let texel = |u: u32, v: u32| {
+                let i = (((v >> 16) << lw) | ((u >> 16) & mw)) as usize & last;
+                table.get(i).copied().unwrap_or(t.fallback)
+            };
+            nearest_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
+        }
+    }
+}
+
+/// The nearest pow2 loop: `texel(u, v)` at each pixel that passes the depth
+/// test, `u`, `v` (16.16) and depth stepping by constants.
+#[inline(always)]
+fn nearest_loop<C: Texel, const DEPTH: bool>(
+    pixels: &mut [C],
+    depth: &mut [u16],
+    (mut u, mut v): (u32, u32),
+    (du, dv): (u32, u32),
+    mut z: DepthFine,
+    dz: i32,
+    texel: impl Fn(u32, u32) -> C,
+) {
+    if DEPTH {
+        // Two exits (either slice ends) and the latch: LLVM's Cortex-M
+        // unroller leaves such a loop alone, and the loop keeps its
+        // invariants in registers (unrolled 4x, it spilled them).
+        let Some(depth) = depth.get_mut(..pixels.len()) else {
+            return;
+        };
+        let (mut ps, mut ds) = (pixels.iter_mut(), depth.iter_mut());
+        loop {
+            let Some(d) = ds.next() else { break };
+            let zz = (z >> DEPTH_FINE_BITS) as u16;
+            if zz < *d {
+                let Some(p) = ps.next() else { break };
+                *d = zz;
                 *p = texel(u, v);
-                u = u.wrapping_add(du);
-                v = v.wrapping_add(dv);
+            } else if ps.next().is_none() {
+                break;
             }
+            u = u.wrapping_add(du);
+            v = v.wrapping_add(dv);
+            z = z.wrapping_add(dz as u32);
+        }
+    } else {
+        for p in pixels.iter_mut() {
+            *p = texel(u, v);
+            u = u.wrapping_add(du);
+            v = v.wrapping_add(dv);
         }
     }
 }
