@@ -227,9 +227,8 @@ fn nearest_loop<C: Texel, const DEPTH: bool>(
         let Some(depth) = depth.get_mut(..pixels.len()) else {
             return;
         };
-        let (mut ps, mut ds) = (pixels.iter_mut(), depth.iter_mut());
-        loop {
-            let Some(d) = ds.next() else { break };
+        let mut ps = pixels.iter_mut();
+        for d in depth.iter_mut() {
             let zz = (z >> DEPTH_FINE_BITS) as u16;
             if zz < *d {
                 let Some(p) = ps.next() else { break };
