@@ -271,13 +271,14 @@ const RECIP_SMALL: [u32; 32] = {
 /// fraction: carried pixel to pixel it lands within a unit of `b`.
 #[inline(always)]
 fn step(a: i32, b: i32, shift: u32, n: usize) -> Step {
-    let d = (i64::from(b) - i64::from(a)).clamp(i64::from(i32::MIN), i64::from(i32::MAX));
-    let q = match n {
-        0 => d << (32 - shift),                     // d / 2^shift in 32.32
-        1 => d << 32,                               // d
-        _ => mul_iu(d as i32, RECIP_SMALL[n % 32]), // d / n in 32.32 (|d| < 2^31)
-    };
-    step_from_fixed(q, 32)
+    let d = (i64::from(b) - i64::from(a)).clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32;
+    match n {
+        // d / 2^shift in 32.32 (shift in 1..32), from 32-bit halves: the
+        // whole part `d >> shift`, the fraction the bits shifted out.
+        0 => (i64::from(d >> (shift & 31)) << 32) | i64::from((d as u32) << ((32 - shift) & 31)),
+        1 => i64::from(d) << 32,                                  // d
+        _ => step_from_fixed(mul_iu(d, RECIP_SMALL[n % 32]), 32), // d / n in 32.32
+    }
 }
 
 /// Draws the span of `pixels` / `depth` (slices of exactly that span), whose
