@@ -22,9 +22,17 @@ use crate::formats::{
 };
 use crate::vertex::{Viewport, WinVertex};
 
-/// Largest window coordinate (in [`Subpixel`](crate::formats::Subpixel) units) the set-up accepts.
-/// The clip stage's guard band keeps every vertex well inside it.
-pub const SUBPIXEL_LIMIT: i32 = 1 << 23;
+/// Largest window coordinate (in [`Subpixel`](crate::formats::Subpixel) units, 2^14 px) the
+/// set-up accepts. The clip stage's guard band keeps every vertex inside it,
+/// and within it every product of the set-up has 32-bit factors.
+pub const SUBPIXEL_LIMIT: i32 = 1 << 22;
+
+// Window coordinates lie in [-GUARD_PX, MAX_SCREEN + GUARD_PX]: within both limits.
+const _: () = assert!(
+    (crate::target::MAX_SCREEN as f32 + crate::clip::GUARD_PX)
+        < (SUBPIXEL_LIMIT / SUBPIXEL_ONE) as f32
+        && SUBPIXEL_LIMIT << (ATTR_BITS - SUBPIXEL_BITS) == ATTR_FINE_LIMIT
+);
 
 /// Largest unsnapped window coordinate (in [`AttrCoord`](crate::formats::AttrCoord) units, 2^14 px)
 /// the set-up accepts; the guard band keeps every vertex inside it.
@@ -56,15 +64,16 @@ pub struct Edge {
 }
 
 impl Edge {
+    /// The edge from `(ax, ay)` to `(bx, by)`, within [`SUBPIXEL_LIMIT`]:
+    /// differences under 2^23, so every product has 32-bit factors.
     fn new(ax: i32, ay: i32, bx: i32, by: i32) -> Edge {
-        let (dx, dy) = (i64::from(bx) - i64::from(ax), i64::from(by) - i64::from(ay));
-        let half = i64::from(SUBPIXEL_ONE / 2);
-        let one = i64::from(SUBPIXEL_ONE);
+        let (dx, dy) = (bx.wrapping_sub(ax), by.wrapping_sub(ay));
+        let half = SUBPIXEL_ONE / 2;
         let top_left = dy < 0 || (dy == 0 && dx > 0);
         Edge {
-            a: -one * dy,
-            b: one * dx,
-            c: dx * (half - i64::from(ay)) - dy * (half - i64::from(ax)),
+            a: -(i64::from(dy) << SUBPIXEL_BITS),
+            b: i64::from(dx) << SUBPIXEL_BITS,
+            c: mul_ii(dx, half - ay) - mul_ii(dy, half - ax),
             bias: if top_left { 0 } else { -1 },
         }
     }
@@ -144,8 +153,9 @@ pub(crate) fn bounds_unchecked(
     if rows.0 > rows.1 || rows.1 < band.0 || rows.0 > band.1 {
         return Err(Skip::Offscreen);
     }
-    let [(x0, y0), (x1, y1), (x2, y2)] = p.map(|(x, y)| (i64::from(x), i64::from(y)));
-    let area2 = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
+    // Differences under 2^23 (positions within the limit): 32-bit factors.
+    let [(x0, y0), (x1, y1), (x2, y2)] = p;
+    let area2 = mul_ii(x1 - x0, y2 - y0) - mul_ii(x2 - x0, y1 - y0);
     if area2 == 0 {
         return Err(Skip::Degenerate);
     }
@@ -267,14 +277,16 @@ pub struct Sample<const N: usize> {
 
 /// The barycentric numerator of corner 1 of the triangle `p` (2^-16 px), as
 /// a function of the pixel: `(P - P0) x (P2 - P0)`.
-fn bary_fn(p0: (i64, i64), p2: (i64, i64)) -> BaryFn {
-    let (ex, ey) = (p2.0 - p0.0, p2.1 - p0.1);
-    let half = i64::from(ATTR_ONE / 2);
+/// Coordinates under 2^30 in magnitude (within [`ATTR_FINE_LIMIT`]), so
+/// differences and products have 32-bit factors.
+fn bary_fn(p0: (i32, i32), p2: (i32, i32)) -> BaryFn {
+    let (ex, ey) = (p2.0.wrapping_sub(p0.0), p2.1.wrapping_sub(p0.1));
+    let half = ATTR_ONE / 2;
     // B = (P.x - x0) ey - (P.y - y0) ex at the centre P = (px + 1/2, py + 1/2).
     BaryFn {
-        a: ey << ATTR_BITS,
-        b: -(ex << ATTR_BITS),
-        c: (half - p0.0) * ey - (half - p0.1) * ex,
+        a: i64::from(ey) << ATTR_BITS,
+        b: -(i64::from(ex) << ATTR_BITS),
+        c: mul_ii(half - p0.0, ey) - mul_ii(half - p0.1, ex),
     }
 }
 
@@ -346,13 +358,15 @@ pub(crate) fn setup_unchecked<const N: usize>(
     // The attribute triangle: the unsnapped corners, unless snapping changed
     // the triangle so much (a sliver far under a pixel) that they no longer
     // describe it: then the snapped ones, in the same units.
-    let fine = |c: &WinVertex<N>| (i64::from(c.fx), i64::from(c.fy));
+    // Both under 2^30 (the snapped ones within SUBPIXEL_LIMIT 2^8 = 2^30).
+    let fine = |c: &WinVertex<N>| (c.fx, c.fy);
     let snapped = |c: &WinVertex<N>| {
         let k = ATTR_BITS - SUBPIXEL_BITS;
-        (i64::from(c.x) << k, i64::from(c.y) << k)
+        (c.x << k, c.y << k)
     };
-    let cross = |p: [(i64, i64); 3]| {
-        (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[2].0 - p[0].0) * (p[1].1 - p[0].1)
+    let cross = |p: [(i32, i32); 3]| {
+        let d = |a: i32, b: i32| a.wrapping_sub(b);
+        mul_ii(d(p[1].0, p[0].0), d(p[2].1, p[0].1)) - mul_ii(d(p[2].0, p[0].0), d(p[1].1, p[0].1))
     };
     let mut p = [fine(v0), fine(v1), fine(v2)];
     let mut d = cross(p);

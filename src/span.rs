@@ -81,8 +81,8 @@ impl Interp {
 
 /// `floor(value / den)` as `value` steps by a constant each row: the quotient
 /// and remainder are carried, so no divide happens per row. The divisor is
-/// an edge's height in subpixels (under 2^24, the window coordinates being
-/// under 2^23), so the remainders are 32-bit; the quotients may not be.
+/// an edge's height in subpixels (under 2^23, the window coordinates being
+/// under 2^22), so the remainders are 32-bit; the quotients may not be.
 #[derive(Debug, Clone, Copy)]
 struct FloorDda {
     q: i64,

@@ -104,7 +104,7 @@ fn window(pos: &[f32; 4], vp: &Viewport) -> Option<WinVertex<0>> {
     }
     let zmax = 65535 << DEPTH_FRAC_BITS;
     let zq = floor_i32(zw * zmax as f32 + 0.5).clamp(0, zmax);
-    // |xw| < 2^15 px here, so xw 2^16 < 2^31; scaling by a power of two is
+    // |xw| < 2^14 px here, so xw 2^16 < 2^30; scaling by a power of two is
     // exact, and f32 values past 2^23 are already whole.
     let fine = ATTR_ONE as f32;
     Some(WinVertex {
