@@ -185,6 +185,26 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
         let start = |v: i32| ((v as u32) << texel_frac).wrapping_add(1 << (texel_frac - 1));
         let (u, v) = (start(var[0]), start(var[1]));
         let (du, dv) = ((step[0] >> 28) as u32, (step[1] >> 28) as u32);
+        // The common square sizes with their masks as constants: the texel
+        // is two bit-field extracts, an `or` and a load, and the loop keeps
+        // everything in registers.
+        macro_rules! sized {
+            ($($l:literal),*) => {
+                match (lw, lh) {
+                    $(($l, $l) => {
+                        if let Ok(table) = <&[C; 1 << (2 * $l)]>::try_from(table) {
+                            let texel = |u: u32, v: u32| {
+                                let i = ((v >> 16) & ((1 << $l) - 1)) << $l | ((u >> 16) & ((1 << $l) - 1));
+                                table.get(i as usize).copied().unwrap_or(t.fallback)
+                            };
+                            return nearest_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
+                        }
+                    })*
+                    _ => {}
+                }
+            };
+        }
+        sized!(5, 6, 7, 8);
         let mw = (1u32 << lw) - 1;
         if lw + lh <= 16 {
             // `v` times the width (exact modulo 2^32): the low `lh` bits of
