@@ -32,7 +32,7 @@ use crate::{Error, Framebuffer, Mat4, Mesh, Shader};
 /// let bins = Bins::<15>::new(&mut storage, &mesh, &mvp, &opts, 320, 240, 16).unwrap();
 /// let mut band = [Rgb565::BLACK; 320 * 16];
 /// for y0 in (0..240).step_by(16) {
-///     let mut fb = Framebuffer::band(&mut band, 320, 320, 240, y0, 16).unwrap();
+///     let mut fb = Framebuffer::band(&mut band, 320, 240, 320, y0, 16).unwrap();
 ///     fb.clear(Rgb565::BLACK);
 ///     draw_binned(&mut fb, &mesh, &mvp, &Flat(Rgb565::RED), &opts, &bins);
 ///     // ... send the band to the display
@@ -331,7 +331,7 @@ where
 /// let mut storage = [0u16; 256];
 /// let bins = Bins::<15>::new_cached(&mut storage, &mut cache, &mesh, &mvp, &opts, 320, 240, 16).unwrap();
 /// let mut band = [Rgb565::BLACK; 320 * 16];
-/// let mut fb = Framebuffer::band(&mut band, 320, 320, 240, 112, 16).unwrap();
+/// let mut fb = Framebuffer::band(&mut band, 320, 240, 320, 112, 16).unwrap();
 /// let stats = draw_binned_cached(&mut fb, &mut cache, &mesh, &mvp, &Flat(Rgb565::RED), &opts, &bins);
 /// assert!(stats.pixels > 0);
 /// ```

@@ -34,7 +34,7 @@ pub const DEPTH_FAR: u16 = u16::MAX;
 /// let mut pixels = [Rgb565::BLACK; 320 * 16];
 /// let mut depth = [0u16; 320 * 16];
 /// // Rows 32..48 of a 320x240 screen.
-/// let fb = Framebuffer::band(&mut pixels, 320, 320, 240, 32, 16).unwrap()
+/// let fb = Framebuffer::band(&mut pixels, 320, 240, 320, 32, 16).unwrap()
 ///     .with_depth(&mut depth).unwrap();
 /// assert_eq!((fb.y0(), fb.rows()), (32, 16));
 /// assert!(Framebuffer::new(&mut [Rgb565::BLACK; 10], 4, 4, 4).is_err());
@@ -58,15 +58,27 @@ impl<'a, C: PixelColor> Framebuffer<'a, C> {
         height: usize,
         stride: usize,
     ) -> Result<Self, Error> {
-        Self::band(pixels, width, stride, height, 0, height)
+        Self::band(pixels, width, height, stride, 0, height)
     }
 
-    /// Rows `y0 .. y0 + rows` of a screen `width x screen_height`.
+    /// Rows `y0 .. y0 + rows` of a screen `width x screen_height` with row
+    /// `stride`: the arguments of [`Framebuffer::new`], then the band's.
+    ///
+    /// ```
+    /// use fixel::Framebuffer;
+    /// use fixel::pixelcolor::{Rgb565, RgbColor};
+    /// let mut band = [Rgb565::BLACK; 240 * 16];
+    /// // Rows 32..48 of a portrait 240 x 320 screen.
+    /// let fb = Framebuffer::band(&mut band, 240, 320, 240, 32, 16).unwrap();
+    /// assert_eq!((fb.width(), fb.screen_height(), fb.y0(), fb.rows()), (240, 320, 32, 16));
+    /// // Width and stride swapped: caught here, not at row 240.
+    /// assert!(Framebuffer::band(&mut band, 320, 320, 240, 32, 16).is_err());
+    /// ```
     pub fn band(
         pixels: &'a mut [C],
         width: usize,
-        stride: usize,
         screen_height: usize,
+        stride: usize,
         y0: usize,
         rows: usize,
     ) -> Result<Self, Error> {
@@ -278,7 +290,7 @@ impl<C: PixelColor> OriginDimensions for Framebuffer<'_, C> {
 ///
 /// let mut band = [Rgb565::BLACK; 64 * 8];
 /// for y0 in (0..32).step_by(8) {
-///     let mut fb = Framebuffer::band(&mut band, 64, 64, 32, y0, 8).unwrap();
+///     let mut fb = Framebuffer::band(&mut band, 64, 32, 64, y0, 8).unwrap();
 ///     fb.clear(Rgb565::BLACK);
 ///     // ... draw the 3-D scene into the band, then the overlay on top:
 ///     Rectangle::new(Point::new(2, 2), Size::new(60, 28))

@@ -83,7 +83,7 @@ fn fast_paths_equal_pixel_by_pixel_drawing_in_every_band() {
         for mode in 0..3 {
             let (mut px, mut depth) = buffers(rows);
             {
-                let fb = Framebuffer::band(&mut px, W, STRIDE, H, y0, rows).unwrap();
+                let fb = Framebuffer::band(&mut px, W, H, STRIDE, y0, rows).unwrap();
                 let mut fb = fb.with_depth(&mut depth).unwrap();
                 assert_eq!(fb.size(), Size::new(W as u32, H as u32));
                 assert_eq!(fb.bounding_box().size, Size::new(W as u32, H as u32));
@@ -149,7 +149,7 @@ fn bands_assemble_the_overlay_of_the_whole_screen() {
         for y0 in (0..H).step_by(4) {
             let rows = 4.min(H - y0);
             let mut band = vec![Rgb565::BLACK; W * rows];
-            let mut fb = Framebuffer::band(&mut band, W, W, H, y0, rows).unwrap();
+            let mut fb = Framebuffer::band(&mut band, W, H, W, y0, rows).unwrap();
             fb.fill_contiguous(&area, (0..54).map(color)).unwrap();
             fb.flush_to(&mut display).unwrap();
         }

@@ -475,7 +475,7 @@ fn one_row_bands_equal_full_frame() {
         for y in 0..h {
             let mut row = vec![CLEAR; w];
             let mut depth = vec![0u16; w];
-            let mut fb = Framebuffer::band(&mut row, w, w, h, y, 1)
+            let mut fb = Framebuffer::band(&mut row, w, h, w, y, 1)
                 .unwrap()
                 .with_depth(&mut depth)
                 .unwrap();

@@ -16,22 +16,22 @@ use fixel::{
 #[test]
 fn band_with_a_huge_stride_is_an_error() {
     let mut px = [Gray8::BLACK; 4];
-    let r = Framebuffer::band(&mut px, 4, 1 << 63, 3, 0, 3);
+    let r = Framebuffer::band(&mut px, 4, 3, 1 << 63, 0, 3);
     assert!(
         matches!(r, Err(Error::SliceTooShort { len: 4, .. })),
         "{r:?}"
     );
     for stride in [usize::MAX, usize::MAX / 2, (usize::MAX / 2) + 1, 1 << 62] {
-        let r = Framebuffer::band(&mut px, 4, stride, 3, 0, 3);
+        let r = Framebuffer::band(&mut px, 4, 3, stride, 0, 3);
         assert!(r.is_err(), "stride {stride}: {r:?}");
         let r = Framebuffer::new(&mut px, 4, 2, stride);
         assert!(r.is_err(), "stride {stride}: {r:?}");
     }
     // One row never needs the stride: any stride >= width is fine.
-    assert!(Framebuffer::band(&mut px, 4, usize::MAX, 3, 1, 1).is_ok());
+    assert!(Framebuffer::band(&mut px, 4, 3, usize::MAX, 1, 1).is_ok());
     // The 32-bit case (stride 2^31, 3 rows, 8 pixels), here on 64 bits.
     let mut px = [Gray8::BLACK; 8];
-    let r = Framebuffer::band(&mut px, 4, 1 << 31, 3, 0, 3);
+    let r = Framebuffer::band(&mut px, 4, 3, 1 << 31, 0, 3);
     assert_eq!(
         r.unwrap_err(),
         Error::SliceTooShort {
@@ -220,7 +220,7 @@ fn clear_writes_only_the_declared_rectangle() {
     let mut px = vec![Rgb565::BLUE; stride * rows + 4];
     let mut depth = vec![7u16; w * rows + 9];
     {
-        let mut fb = Framebuffer::band(&mut px, w, stride, 10, 2, rows)
+        let mut fb = Framebuffer::band(&mut px, w, 10, stride, 2, rows)
             .unwrap()
             .with_depth(&mut depth)
             .unwrap();

@@ -189,7 +189,7 @@ fn bands_with_near_clipped_triangles_equal_the_full_frame() {
                 &mut px[y0 * W..(y0 + n) * W],
                 &mut depth[y0 * W..(y0 + n) * W],
             );
-            let mut fb = Framebuffer::band(p, W, W, H, y0, n)
+            let mut fb = Framebuffer::band(p, W, H, W, y0, n)
                 .unwrap()
                 .with_depth(d)
                 .unwrap();

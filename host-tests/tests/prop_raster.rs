@@ -94,7 +94,7 @@ proptest! {
         let mut dbuf = vec![0xAAAAu16; guard + w * rows + guard];
         {
             let px = &mut buf[guard..guard + (rows - 1) * stride + w];
-            let mut fb = Framebuffer::band(px, w, stride, h, y0, rows).unwrap();
+            let mut fb = Framebuffer::band(px, w, h, stride, y0, rows).unwrap();
             let (dl, dr) = dbuf.split_at_mut(guard);
             let _ = dl;
             if depth {
@@ -208,7 +208,7 @@ proptest! {
             let rows = band.min(h - y0);
             let mut px = vec![Rgb888::BLACK; w * rows];
             let mut d = vec![0u16; w * rows];
-            let mut fb = Framebuffer::band(&mut px, w, w, h, y0, rows).unwrap().with_depth(&mut d).unwrap();
+            let mut fb = Framebuffer::band(&mut px, w, h, w, y0, rows).unwrap().with_depth(&mut d).unwrap();
             fb.clear(Rgb888::BLACK);
             draw(&mut fb, &mesh, &m, &sh, &opts);
             prop_assert_eq!(&px[..], &full[y0 * w..(y0 + rows) * w], "band at {}", y0);

@@ -52,7 +52,7 @@ fn bands_equal_full_frame_for_every_interpolation() {
                 let n = rows.min(h - y0);
                 let mut bp = vec![Rgb888::BLACK; w * n];
                 let mut bd = vec![0u16; w * n];
-                let mut fb = Framebuffer::band(&mut bp, w, w, h, y0, n)
+                let mut fb = Framebuffer::band(&mut bp, w, h, w, y0, n)
                     .unwrap()
                     .with_depth(&mut bd)
                     .unwrap();
@@ -187,7 +187,7 @@ fn bad_targets_are_errors() {
         }
     );
     assert!(matches!(
-        Framebuffer::band(&mut px, 10, 10, 20, 15, 10),
+        Framebuffer::band(&mut px, 10, 20, 10, 15, 10),
         Err(Error::BandOutsideScreen { .. })
     ));
     assert!(matches!(
@@ -331,7 +331,7 @@ fn binned_bands_equal_full_frame() {
             let mut bd = vec![0u16; w * rows];
             for y0 in (0..h).step_by(rows) {
                 let n = rows.min(h - y0);
-                let mut fb = Framebuffer::band(&mut bp, w, w, h, y0, n)
+                let mut fb = Framebuffer::band(&mut bp, w, h, w, y0, n)
                     .unwrap()
                     .with_depth(&mut bd)
                     .unwrap();

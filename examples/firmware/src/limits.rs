@@ -54,11 +54,11 @@ fn main() -> ! {
     for stride in [1usize << 31, (1 << 31) + 1, usize::MAX, usize::MAX / 2 + 1] {
         t.check(
             "band(len 4, width 4, huge stride, rows 3) is an error",
-            Framebuffer::band(&mut px[..4], 4, stride, 3, 0, 3).is_err(),
+            Framebuffer::band(&mut px[..4], 4, 3, stride, 0, 3).is_err(),
         );
         t.check(
             "band(len 8, width 4, huge stride, rows 3) is an error",
-            Framebuffer::band(&mut px, 4, stride, 3, 0, 3).is_err(),
+            Framebuffer::band(&mut px, 4, 3, stride, 0, 3).is_err(),
         );
         t.check(
             "new(len 8, 4 x 2, huge stride) is an error",
@@ -67,11 +67,11 @@ fn main() -> ! {
     }
     t.check(
         "band of one row ignores the stride",
-        Framebuffer::band(&mut px[..4], 4, usize::MAX, 3, 2, 1).is_ok(),
+        Framebuffer::band(&mut px[..4], 4, 3, usize::MAX, 2, 1).is_ok(),
     );
     t.check(
         "band(len 8, width 4, stride 4, rows 2) is fine",
-        Framebuffer::band(&mut px, 4, 4, 3, 1, 2).is_ok(),
+        Framebuffer::band(&mut px, 4, 3, 4, 1, 2).is_ok(),
     );
 
     // Case 4: table sizes: 4096^3 and 4096 * 4096 * 256 (= 2^32) wrapped.
@@ -168,7 +168,7 @@ fn main() -> ! {
     // Case 6: clear writes only width * rows of the depth slice.
     let mut px = [Gray8::new(1); 3 * 5];
     let mut depth = [7u16; 3 * 2 + 4];
-    if let Ok(fb) = Framebuffer::band(&mut px, 3, 5, 8, 2, 2) {
+    if let Ok(fb) = Framebuffer::band(&mut px, 3, 8, 5, 2, 2) {
         if let Ok(mut fb) = fb.with_depth(&mut depth) {
             fb.clear(Gray8::WHITE);
         }

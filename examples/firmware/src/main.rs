@@ -122,7 +122,7 @@ fn main() -> ! {
         };
         let mut band_insns = insns(t3, ticks());
         for y0 in (0..H).step_by(BAND) {
-            let Ok(fb) = Framebuffer::band(&mut band_px[..], W, W, H, y0, BAND) else {
+            let Ok(fb) = Framebuffer::band(&mut band_px[..], W, H, W, y0, BAND) else {
                 fail("band")
             };
             let Ok(mut fb) = fb.with_depth(&mut band_depth[..]) else {

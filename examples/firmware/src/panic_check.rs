@@ -33,7 +33,7 @@ fn main() -> ! {
     let mut sum = 0u64;
     for &scene in frame::SCENES {
         for y0 in (0..H).step_by(BAND) {
-            if let Ok(fb) = Framebuffer::band(&mut px[..], W, W, H, y0, BAND) {
+            if let Ok(fb) = Framebuffer::band(&mut px[..], W, H, W, y0, BAND) {
                 if let Ok(mut fb) = fb.with_depth(&mut depth[..]) {
                     fb.clear(BLACK);
                     sum = sum.wrapping_add(scenes.draw(scene, &mut fb).pixels);

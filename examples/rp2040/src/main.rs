@@ -169,7 +169,7 @@ fn run() -> Result<(), ()> {
         for band in 0..BANDS {
             let y0 = band * BAND;
             let rows = BAND.min(H - y0);
-            let mut fb = Framebuffer::band(&mut pixels[..W * rows], W, W, H, y0, rows)
+            let mut fb = Framebuffer::band(&mut pixels[..W * rows], W, H, W, y0, rows)
                 .and_then(|fb| fb.with_depth(&mut depth[..W * rows]))
                 .map_err(|_| ())?;
             fb.clear(Rgb565::BLACK);

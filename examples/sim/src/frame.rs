@@ -51,7 +51,7 @@ where
     let mut y0 = 0;
     while y0 < h {
         let rows = band.min(h - y0);
-        let mut fb = Framebuffer::band(&mut pixels[..w * rows], w, w, h, y0, rows).map_err(core)?;
+        let mut fb = Framebuffer::band(&mut pixels[..w * rows], w, h, w, y0, rows).map_err(core)?;
         if spec.depth {
             fb = fb.with_depth(&mut depth[..w * rows]).map_err(core)?;
         }

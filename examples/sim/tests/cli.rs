@@ -541,7 +541,7 @@ fn crc_of_bands_matches_the_full_frame_line() {
     let mut depth = vec![0u16; WIDTH * 16];
     let mut sum = Summary::new();
     for y0 in (0..HEIGHT).step_by(16) {
-        let mut fb = fixel::Framebuffer::band(&mut px, WIDTH, WIDTH, HEIGHT, y0, 16)
+        let mut fb = fixel::Framebuffer::band(&mut px, WIDTH, HEIGHT, WIDTH, y0, 16)
             .unwrap()
             .with_depth(&mut depth)
             .unwrap();

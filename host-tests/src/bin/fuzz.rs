@@ -726,7 +726,7 @@ fn render<S: Shader<N, Color = Rgb565>, const N: usize>(
         band.init(init, f.d0);
         let via_bins = r.chance(3, 4);
         {
-            let fb = Framebuffer::band(band.px.slice(), w, bstride, h, y0, rows)
+            let fb = Framebuffer::band(band.px.slice(), w, h, bstride, y0, rows)
                 .map_err(|e| e.to_string())?;
             let mut fb = if f.depth {
                 fb.with_depth(band.depth.slice())
@@ -954,7 +954,7 @@ fn constructors(r: &mut Rng) -> Check {
         let (w, stride, sh) = (r.size(), r.size().max(r.size()), r.size());
         let (y0, rows) = (r.size(), r.size());
         let mut px = vec![Gray8::new(3); len + 8];
-        let got = Framebuffer::band(&mut px[..len], w, stride, sh, y0, rows).map(|mut fb| {
+        let got = Framebuffer::band(&mut px[..len], w, sh, stride, y0, rows).map(|mut fb| {
             fb.clear(Gray8::WHITE);
             (fb.width(), fb.rows())
         });
@@ -967,7 +967,7 @@ fn constructors(r: &mut Rng) -> Check {
                     && rows >= 1
                     && y0 as u128 + rows as u128 <= sh as u128
                     && needed <= len as u128,
-                "Framebuffer::band(len {len}, {w}, {stride}, {sh}, {y0}, {rows}) accepted"
+                "Framebuffer::band(len {len}, {w}, {sh}, {stride}, {y0}, {rows}) accepted"
             );
         }
         ensure!(
@@ -975,7 +975,7 @@ fn constructors(r: &mut Rng) -> Check {
             "clear wrote past the slice"
         );
         // with_depth with a random length.
-        if let Ok(fb) = Framebuffer::band(&mut px[..len], w, stride, sh, y0, rows) {
+        if let Ok(fb) = Framebuffer::band(&mut px[..len], w, sh, stride, y0, rows) {
             let dl = r.usize_in(0, 3000);
             let mut d = vec![7u16; dl];
             let (fw, fr) = (fb.width(), fb.rows());
