@@ -53,7 +53,7 @@ impl<'s, const B: usize> Bins<'s, B> {
     /// size is zero or `width` or `height` is past
     /// [`MAX_SCREEN`] (as [`Framebuffer`] does),
     /// the screen needs more than `B` bands, the mesh has more than 65536
-    /// triangles, or `storage` cannot hold the lists ([`storage_len`]
+    /// triangles, or `storage` cannot hold the lists ([`bin_storage_len`]
     /// entries always can). Keeps a post-transform cache of
     /// [`CACHE`] entries on its stack (2,480 bytes); [`Bins::new_cached`]
     /// takes one the caller owns.
@@ -76,7 +76,7 @@ impl<'s, const B: usize> Bins<'s, B> {
     /// [`draw_cached`](crate::draw_cached)): the same lists.
     ///
     /// ```
-    /// use fixel::vertex::VertexCache;
+    /// use fixel::VertexCache;
     /// use fixel::{Bins, Camera, DrawOptions, MeshBuf};
     /// let cube = MeshBuf::<24, 12>::cube().unwrap();
     /// let mvp = Camera::look_at_perspective([2.0, 2.0, 4.0], [0.0; 3], [0.0, 1.0, 0.0], 60.0, 4.0 / 3.0, 0.5, 20.0)
@@ -193,11 +193,11 @@ impl<'s, const B: usize> Bins<'s, B> {
 /// bound that cannot fail, whatever the camera.
 ///
 /// ```
-/// use fixel::bins::{bands, storage_len};
+/// use fixel::{band_count, bin_storage_len};
 /// use fixel::{Bins, Camera, DrawOptions, MeshBuf};
 ///
-/// const BANDS: usize = bands(240, 16); // 15
-/// let mut storage = [0u16; storage_len(12, BANDS)]; // a static in firmware
+/// const BANDS: usize = band_count(240, 16); // 15
+/// let mut storage = [0u16; bin_storage_len(12, BANDS)]; // a static in firmware
 /// assert_eq!(storage.len(), 12 * 15);
 ///
 /// let cube = MeshBuf::<24, 12>::cube().unwrap();
@@ -207,7 +207,7 @@ impl<'s, const B: usize> Bins<'s, B> {
 /// let bins = Bins::<BANDS>::new(&mut storage, &cube.mesh().unwrap(), &mvp, &DrawOptions::default(), 320, 240, 16);
 /// assert!(bins.is_ok());
 /// ```
-pub const fn storage_len(triangles: usize, bands: usize) -> usize {
+pub const fn bin_storage_len(triangles: usize, bands: usize) -> usize {
     triangles.saturating_mul(bands)
 }
 
@@ -215,10 +215,10 @@ pub const fn storage_len(triangles: usize, bands: usize) -> usize {
 /// in: `ceil(height / band_rows)` (0 if `band_rows` is 0).
 ///
 /// ```
-/// assert_eq!(fixel::bins::bands(240, 16), 15);
-/// assert_eq!(fixel::bins::bands(241, 16), 16);
+/// assert_eq!(fixel::band_count(240, 16), 15);
+/// assert_eq!(fixel::band_count(241, 16), 16);
 /// ```
-pub const fn bands(height: usize, band_rows: usize) -> usize {
+pub const fn band_count(height: usize, band_rows: usize) -> usize {
     if band_rows == 0 {
         0
     } else {
@@ -317,8 +317,8 @@ where
 ///
 /// ```
 /// use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
-/// use fixel::bins::draw_binned_cached;
-/// use fixel::vertex::VertexCache;
+/// use fixel::draw_binned_cached;
+/// use fixel::VertexCache;
 /// use fixel::{Bins, Camera, DrawOptions, Flat, Framebuffer, MeshBuf};
 ///
 /// let cube = MeshBuf::<24, 12>::cube().unwrap();

@@ -54,36 +54,39 @@
 //! owns: a textured scene links 14-16 KB of fixel code and draws in about 1.5 KB
 //! of stack on a Cortex-M (the README's "Flash and RAM budgets").
 
-pub mod bins;
-pub mod builder;
-pub mod camera;
-pub mod clip;
-mod error;
-pub mod fmath;
-pub mod formats;
 pub mod material;
-pub mod mesh;
-pub mod mode;
-pub mod render;
-pub mod setup;
-pub mod shader;
-pub mod span;
-pub mod target;
-pub mod vertex;
+
+#[doc(hidden)]
+pub mod internal;
+
+mod bins;
+mod builder;
+mod camera;
+mod clip;
+mod error;
+mod mesh;
+mod render;
+mod setup;
+mod shader;
+mod span;
+mod target;
+mod vertex;
 
 #[cfg(test)]
 mod tests;
 
-pub use bins::{Bins, draw_binned};
+pub use bins::{Bins, band_count, bin_storage_len, draw_binned, draw_binned_cached};
 pub use builder::MeshBuf;
 pub use camera::{Camera, Mat4, Perspective};
 pub use error::Error;
+pub use internal::{fmath, formats, mode};
 pub use mesh::{Corner, Mesh, MeshTriangle};
 pub use render::{DrawOptions, Stats, draw, draw_cached};
 pub use setup::Cull;
 pub use shader::{Flat, Shader, VertexColor};
 pub use span::Interp;
-pub use target::Framebuffer;
+pub use target::{DEPTH_FAR, Framebuffer, MAX_SCREEN};
+pub use vertex::VertexCache;
 
 /// The colour types of `embedded-graphics-core` (`Rgb565`, `Rgb888`,
 /// `Gray8`, the `RgbColor` trait, ...), re-exported so that firmware and

@@ -136,7 +136,7 @@ where
 /// ```
 /// use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
 /// use fixel::mode::{DepthTest, Span16};
-/// use fixel::vertex::VertexCache;
+/// use fixel::VertexCache;
 /// use fixel::{Camera, Cull, DrawOptions, Flat, Framebuffer, MeshBuf, draw_cached};
 ///
 /// let cube = MeshBuf::<24, 12>::cube().unwrap();

@@ -188,7 +188,7 @@ pub struct Transformed {
 /// resets it, so one cache serves any number of draws, one at a time.
 ///
 /// ```
-/// use fixel::vertex::VertexCache;
+/// use fixel::VertexCache;
 /// // 2,480 bytes of static RAM instead of stack, for `draw_cached`.
 /// static CACHE: std::sync::Mutex<VertexCache<64>> = std::sync::Mutex::new(VertexCache::new());
 /// assert_eq!(core::mem::size_of::<VertexCache<64>>(), 64 * 36 + 176);
@@ -238,7 +238,7 @@ impl<'m, 'c, const K: usize> VertexStage<'m, 'c, K> {
     /// emptying `cache`.
     ///
     /// ```
-    /// use fixel::vertex::{VertexCache, VertexStage};
+    /// use fixel::{VertexCache, internal::vertex::VertexStage};
     /// use fixel::{Mat4, Mesh};
     /// let mesh = Mesh::new(&[[0.0, 0.0, 0.5], [100.0, 0.0, 0.5], [0.0, 1.0, 0.5]], &[[0, 1, 2]]).unwrap();
     /// let mut cache = VertexCache::<16>::new();

@@ -6,10 +6,10 @@
 use embedded_graphics_core::pixelcolor::{Gray8, GrayColor, Rgb565, RgbColor};
 use fixel::material::volume::MAX_VOLUME_SIZE;
 use fixel::material::{Texture, Volume};
-use fixel::target::{DEPTH_FAR, MAX_SCREEN};
 use fixel::{
     Bins, Camera, DrawOptions, Error, Flat, Framebuffer, Mat4, Mesh, MeshBuf, Stats, draw,
 };
+use fixel::{DEPTH_FAR, MAX_SCREEN};
 
 /// Case 1: `(rows - 1) * stride + width` overflowed, and a release build
 /// accepted rows 0 and 2 aliasing the same 4 pixels.

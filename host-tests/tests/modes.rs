@@ -4,10 +4,10 @@
 //! depth buffer alone.
 
 use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
+use fixel::VertexCache;
 use fixel::material::{Texture, Unfiltered};
 use fixel::mode::{Affine, AnyDepth, DepthMode, DepthTest, Interpolation, NoDepth, PerPixel};
 use fixel::mode::{Span8, Span16, Span32};
-use fixel::vertex::VertexCache;
 use fixel::{
     Camera, Cull, DrawOptions, Framebuffer, Interp, Mat4, MeshBuf, Stats, draw, draw_cached,
 };
@@ -149,7 +149,7 @@ fn no_depth_ignores_the_depth_buffer() {
     let plain = DrawOptions::new(Interp::Span16, Cull::Back);
     let (px0, _, stats0) = render(false, |fb, m, mvp| draw(fb, m, mvp, &shader, &plain));
     assert!(px == px0 && stats == stats0, "{stats:?} vs {stats0:?}");
-    assert!(depth.iter().all(|&d| d == fixel::target::DEPTH_FAR));
+    assert!(depth.iter().all(|&d| d == fixel::DEPTH_FAR));
     // And it differs from the depth-tested frame: below the floor, the
     // sphere is hidden with depth and painted over the floor without.
     let (px1, _, _) = render(true, |fb, m, mvp| draw(fb, m, mvp, &shader, &plain));
@@ -196,9 +196,7 @@ fn bands_with_near_clipped_triangles_equal_the_full_frame() {
             fb.clear(Rgb565::BLACK);
             for (m, bins) in meshes.iter().zip(&bins) {
                 if cached {
-                    fixel::bins::draw_binned_cached(
-                        &mut fb, &mut cache, m, &mvp, &shader, &opts, bins,
-                    );
+                    fixel::draw_binned_cached(&mut fb, &mut cache, m, &mvp, &shader, &opts, bins);
                 } else {
                     fixel::draw_binned(&mut fb, m, &mvp, &shader, &opts, bins);
                 }

@@ -307,7 +307,7 @@ impl<C: PixelColor + RgbColor> Buffers<C> {
     pub fn new() -> Self {
         Buffers {
             pixels: vec![C::BLACK; W * H],
-            depth: vec![fixel::target::DEPTH_FAR; W * H],
+            depth: vec![fixel::DEPTH_FAR; W * H],
         }
     }
 
@@ -329,7 +329,7 @@ impl<C: PixelColor + RgbColor> Buffers<C> {
     pub fn covered(&self) -> usize {
         self.depth
             .iter()
-            .filter(|&&d| d != fixel::target::DEPTH_FAR)
+            .filter(|&&d| d != fixel::DEPTH_FAR)
             .count()
     }
 }
@@ -402,7 +402,7 @@ impl Runner {
             Format::Rgb565 => &self.b565.depth,
             Format::Rgb888 => &self.b888.depth,
         };
-        d.iter().map(|&d| d != fixel::target::DEPTH_FAR).collect()
+        d.iter().map(|&d| d != fixel::DEPTH_FAR).collect()
     }
 }
 

@@ -22,8 +22,8 @@ use cortex_m_semihosting::{debug, hprintln};
 use embedded_graphics_core::pixelcolor::{Gray8, GrayColor};
 
 use fixel::material::{Texture, Volume};
-use fixel::target::{DEPTH_FAR, MAX_SCREEN};
 use fixel::{Bins, DrawOptions, Error, Framebuffer, Mat4, Mesh, MeshBuf, Stats};
+use fixel::{DEPTH_FAR, MAX_SCREEN};
 
 struct Tally {
     passed: u32,

@@ -19,7 +19,7 @@ use embedded_graphics_core::pixelcolor::Rgb565;
 use exit::fail;
 
 use fixel::Framebuffer;
-use fixel::vertex::{VertexCache, VertexStage};
+use fixel::{VertexCache, internal::vertex::VertexStage};
 use fixel_scenes::frame::{self, Scenes, Summary};
 
 const TIMER0: *mut u32 = 0x4000_0000 as *mut u32;

@@ -20,9 +20,9 @@ use cortex_m_semihosting::{debug, hprintln};
 use embedded_graphics_core::pixelcolor::Rgb565;
 use exit::fail;
 
+use fixel::VertexCache;
 use fixel::material::{Texture, Unfiltered};
 use fixel::mode::{DepthTest, Span16};
-use fixel::vertex::VertexCache;
 use fixel::{Cull, DrawOptions, Framebuffer, Mat4, Mesh, Stats, draw_cached};
 use fixel_scenes::frame::Summary;
 use fixel_scenes::sphere_floor::{HEIGHT, SphereFloor, TEX, TEXTURE, WIDTH};

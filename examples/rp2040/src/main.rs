@@ -16,11 +16,11 @@
 use embedded_hal::delay::DelayNs;
 use embedded_hal::spi::MODE_0;
 use embedded_hal_bus::spi::ExclusiveDevice;
-use fixel::bins::draw_binned_cached;
+use fixel::VertexCache;
+use fixel::draw_binned_cached;
 use fixel::material::{Texture, Unfiltered};
 use fixel::mode::{DepthTest, Span16};
 use fixel::pixelcolor::{Rgb565, RgbColor};
-use fixel::vertex::VertexCache;
 use fixel::{Bins, Camera, Cull, DrawOptions, Framebuffer, Mat4, MeshBuf};
 use mipidsi::interface::SpiInterface;
 use mipidsi::models::ST7789;

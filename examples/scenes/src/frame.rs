@@ -182,10 +182,7 @@ impl Summary {
     /// Adds rows of pixels and their depths (in screen order).
     pub fn add(&mut self, pixels: &[Rgb565], depth: &[u16]) {
         self.crc.update_u16(pixels.iter().map(|&c| raw(c)));
-        self.covered += depth
-            .iter()
-            .filter(|&&d| d != fixel::target::DEPTH_FAR)
-            .count() as u32;
+        self.covered += depth.iter().filter(|&&d| d != fixel::DEPTH_FAR).count() as u32;
     }
 
     /// The result.

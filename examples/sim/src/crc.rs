@@ -1,13 +1,13 @@
 //! `fixel-sim crc [SCENE]`: the identity lines the firmware also prints.
 //!
 //! Each built-in scene is drawn full frame at 320 x 240 Rgb565 with a `u16`
-//! depth buffer, cleared to black and [`DEPTH_FAR`](fixel::target::DEPTH_FAR),
+//! depth buffer, cleared to black and [`DEPTH_FAR`](fixel::DEPTH_FAR),
 //! and summarised by `fixel_scenes::frame::Summary`:
 //! `scene=NAME crc32=XXXXXXXX covered=N`.
 
 use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
+use fixel::DEPTH_FAR;
 use fixel::Framebuffer;
-use fixel::target::DEPTH_FAR;
 use fixel_scenes::frame::{self, HEIGHT, SCENES, Scene, Scenes, Summary, WIDTH};
 
 use crate::cli::CrcArgs;

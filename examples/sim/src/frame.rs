@@ -4,7 +4,7 @@
 
 use embedded_graphics_core::draw_target::DrawTarget;
 use embedded_graphics_core::pixelcolor::PixelColor;
-use fixel::target::DEPTH_FAR;
+use fixel::DEPTH_FAR;
 use fixel::{Framebuffer, Stats};
 
 use crate::error::{CliError, Result};

@@ -11,8 +11,8 @@ use std::time::Instant;
 use embedded_graphics::prelude::{RgbColor, Size};
 use embedded_graphics_core::pixelcolor::{PixelColor, Rgb565, Rgb888};
 use embedded_graphics_simulator::{OutputSettings, SimulatorDisplay};
+use fixel::MAX_SCREEN;
 use fixel::material::{Bilinear, Hermite, Sampler, Texel, Texture, Textured, Unfiltered, Wrap};
-use fixel::target::MAX_SCREEN;
 use fixel::{Camera, Cull, DrawOptions, Mat4, Mesh, Shader, Stats, draw};
 
 use crate::cli::{CullArg, FilterArg, FormatArg, OnOff, RenderArgs, WrapArg};

@@ -49,17 +49,17 @@ use embedded_graphics_core::draw_target::DrawTarget;
 use embedded_graphics_core::geometry::{Point, Size};
 use embedded_graphics_core::pixelcolor::{Gray8, GrayColor, PixelColor, Rgb565, Rgb888, RgbColor};
 use embedded_graphics_core::primitives::Rectangle;
-use fixel::bins::storage_len;
+use fixel::bin_storage_len;
 use fixel::material::{
     Bilinear, Hermite, Marble, Modulated, NOISE_16, Nearest, NoiseShader, Origin, Sampler,
     SmoothStripes, SphereMap, Stripes, Texture, Textured, Unfiltered, ValueNoise, Volume,
     VolumeSampler, VolumeShader, Wrap,
 };
-use fixel::target::{DEPTH_FAR, MAX_SCREEN};
 use fixel::{
     Bins, Camera, Corner, Cull, DrawOptions, Flat, Framebuffer, Interp, Mat4, Mesh, MeshBuf,
     Shader, Stats, VertexColor, draw, draw_binned,
 };
+use fixel::{DEPTH_FAR, MAX_SCREEN};
 
 /// splitmix64 ([`fixel_host_tests::rng::splitmix64`]) with the fuzzer's draws.
 #[derive(Clone)]
@@ -681,11 +681,11 @@ fn render<S: Shader<N, Color = Rgb565>, const N: usize>(
     full.check()
         .map_err(|e| format!("full frame {w}x{h} stride {stride}: {e}"))?;
 
-    // Bands: rows per band, bins for that height, storage from storage_len.
+    // Bands: rows per band, bins for that height, storage from bin_storage_len.
     let min_rows = h.div_ceil(MAX_BANDS);
     let band_rows = r.usize_in(min_rows, h.max(min_rows));
     let bands = h.div_ceil(band_rows);
-    let per = storage_len(mesh.len(), bands);
+    let per = bin_storage_len(mesh.len(), bands);
     let mut storage = vec![0u16; per * f.mvps.len()];
     let bins: Vec<Bins<'_, MAX_BANDS>> = {
         // One Bins per transform, all from the same storage split in parts.
@@ -703,7 +703,7 @@ fn render<S: Shader<N, Color = Rgb565>, const N: usize>(
                 Ok(b) => out.push(b),
                 Err(e) => {
                     return Err(format!(
-                        "Bins::new refused storage_len storage ({} triangles, {bands} bands): {e}",
+                        "Bins::new refused bin_storage_len storage ({} triangles, {bands} bands): {e}",
                         mesh.len()
                     ));
                 }
