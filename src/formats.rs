@@ -1,16 +1,29 @@
-//! The number formats of the pipeline, named by what they mean, and the
-//! reciprocal that needs no hardware divider.
+//! Every number format of fixel, named by what it means, in one place, and
+//! the exact products and the reciprocal that need no hardware divider.
 //!
 //! | name | format | meaning |
 //! |---|---|---|
 //! | [`Subpixel`] | `i32`, 24.8 | a window coordinate snapped to 1/256 pixel (coverage) |
 //! | [`AttrCoord`] | `i32`, 16.16 | an unsnapped window coordinate (attributes) |
-//! | [`Bary`] | `i64`, 2.30 | a screen-space barycentric weight, `1 << 30` is one |
+//! | [`Bary`] | `i32`, 2.30 | a screen-space barycentric weight, `1 << 30` is one |
 //! | [`DepthQ`] | `i32`, 16.8 | depth in units of the `u16` buffer, 8 fractional bits |
 //! | [`DepthFine`] | `u32`, 16.16 | a pixel's depth as the spans step it |
 //! | [`PerspWeight`] | `u32`, 0.24 | `1/h` of a corner over the largest `1/h` of its triangle |
+//! | [`Step`] | `i64`, 32.32 | a varying's change per pixel along a span |
+//! | [`TexelCoord`] | `I20F12` | a texel-space coordinate `s = u W`, the texture varyings |
+//! | [`FilterWeight`] | `u32`, 0.12 | a bilinear or Hermite weight, `0..=4096` |
+//! | [`FILTERED_FRAC_BITS`] | `u32`, 8.8 | a filtered colour channel before rounding |
+//! | [`MODULATION_FRAC_BITS`] | `i32`, 1.15 | a per-vertex colour as a factor, 255 is `1 << 15` |
+//! | [`CHANNEL_FRAC_BITS`] | `i32`, 8.16 | a colour channel varying (Gouraud) |
+//! | [`HalfTurns`] | `I16F16` | a phase in half turns, the input of `sin_pi` |
+//! | [`Unit`] | `I17F15` | a value in `[-1, 1]`, the output of `sin_pi` |
+//! | [`Cosine`] | `I2F30` | a cosine, the input of `acos` |
+//! | [`Turns`] | `U0F32` | an angle as a fraction of a turn (binary angle) |
 //!
-//! Varyings have the formats their shader gives them (see [`crate::Shader`]).
+//! Shaders give their varyings one of the formats above (see
+//! [`crate::Shader`]); the `fixed` types are `fixed` 1.29's.
+
+use fixed::types::{I2F30, I16F16, I17F15, I20F12, U0F32};
 
 /// A window coordinate in 1/256 pixel (24.8), as Direct3D 11 snaps.
 pub type Subpixel = i32;
@@ -28,7 +41,7 @@ pub const ATTR_BITS: u32 = 16;
 pub const ATTR_ONE: i32 = 1 << ATTR_BITS;
 
 /// A screen-space barycentric weight in 2.30: `1 << BARY_BITS` is one.
-pub type Bary = i64;
+pub type Bary = i32;
 /// Fractional bits of [`Bary`].
 pub const BARY_BITS: u32 = 30;
 
@@ -47,6 +60,39 @@ pub const DEPTH_FINE_BITS: u32 = 16;
 pub type PerspWeight = u32;
 /// Fractional bits of [`PerspWeight`].
 pub const PERSP_BITS: u32 = 24;
+
+/// A texel-space coordinate (`s = u W`): 20 integer bits (the texel index),
+/// 12 fractional bits (the filter weight). The format of the texture varyings.
+pub type TexelCoord = I20F12;
+/// Fractional bits of [`TexelCoord`] and of filter weights.
+pub const TEXEL_FRAC_BITS: u32 = 12;
+
+/// A filter weight: `0..=4096` for `0..=1` (12 fractional bits).
+pub type FilterWeight = u32;
+
+/// Fractional bits of a filtered channel before rounding (8.8, `0..=65280`).
+pub const FILTERED_FRAC_BITS: u32 = 8;
+
+/// Fractional bits of a modulation varying: 255 (full) is `1 << 15`.
+pub const MODULATION_FRAC_BITS: u32 = 15;
+
+/// Fractional bits of a colour channel varying: 8.16 (value * 65536).
+pub const CHANNEL_FRAC_BITS: u32 = 16;
+
+/// A phase in half turns (units of pi radians), 16 fractional bits:
+/// `sin_pi` takes `sin(pi x)` of it. Any value is valid; only the low 17
+/// bits (the phase mod 2) matter.
+pub type HalfTurns = I16F16;
+
+/// A value in `[-1, 1]` with 15 fractional bits (the output of `sin_pi`).
+pub type Unit = I17F15;
+
+/// A cosine in `[-1, 1]` with 30 fractional bits (the input of `acos`).
+pub type Cosine = I2F30;
+
+/// An angle as a fraction of a full turn, taken mod 1 (a binary angle:
+/// 2^32 units per turn, so wrapping arithmetic is arithmetic mod 2 pi).
+pub type Turns = U0F32;
 
 /// A per-pixel step of a varying in 32.32 fixed point (whole units in the
 /// high word, a fraction in the low word), added pixel to pixel so linear

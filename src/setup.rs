@@ -16,9 +16,9 @@
 //! bits, so bands equal the full frame.
 
 use crate::formats::{
-    ATTR_BITS, ATTR_ONE, BARY_BITS, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS, Recip,
-    SUBPIXEL_BITS, SUBPIXEL_ONE, clz, mul_ii, mul_iu, mul_wrapping, recip_norm, shr_low32,
-    shr_low32_short,
+    ATTR_BITS, ATTR_ONE, BARY_BITS, Bary, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS,
+    PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz, mul_ii, mul_iu, mul_wrapping, recip_norm,
+    shr_low32, shr_low32_short,
 };
 use crate::vertex::{Viewport, WinVertex};
 
@@ -249,7 +249,7 @@ pub struct Triangle<const N: usize> {
     /// `1 / D'`, `D' = D >> (32 + extra)` in `[2^28, 2^29)`, normalised.
     inv_area: Recip,
     /// `1/h` of each corner over the largest, 0.24 (all one when affine).
-    w: [u32; 3],
+    w: [PerspWeight; 3],
     /// Depth at corner 0 (16.16, half a `u16` unit added for rounding) and
     /// the differences of corners 1, 2 from it (16.8).
     z0: i64,
@@ -400,7 +400,7 @@ pub(crate) fn setup_unchecked<const N: usize>(
     let b_range = (-(d_small / 2), 3 * (d_small / 2) - 1);
     // Perspective weights 1/h relative to the largest (the nearest corner).
     let full = (1u32 << PERSP_BITS) as f32;
-    let w: [u32; 3] = if perspective {
+    let w: [PerspWeight; 3] = if perspective {
         let m = v0.inv_h.max(v1.inv_h).max(v2.inv_h);
         [v0, v1, v2].map(|c| ((c.inv_h / m) * full + 0.5).clamp(1.0, full) as u32)
     } else {
@@ -492,7 +492,7 @@ impl<const N: usize> Triangle<N> {
             let b = ((b >> 32) as i32 >> self.extra).max(lo).min(hi);
             (mul_iu(b, half_mant) >> (BARY_BITS - 1)) as i32
         };
-        let (b1, b2) = (weight(bary[0]), weight(bary[1]));
+        let (b1, b2): (Bary, Bary) = (weight(bary[0]), weight(bary[1]));
         let zk = DEPTH_FINE_BITS - DEPTH_FRAC_BITS;
         let zs = mul_ii(self.dz[0], b1) + mul_ii(self.dz[1], b2);
         // Under 2^32 near the triangle; not below 0 just beyond it.

@@ -133,8 +133,7 @@ impl<C: PixelColor> Shader<0> for Flat<C> {
     }
 }
 
-/// Fixed-point format of a colour channel varying: 8.16 (value * 65536).
-pub const CHANNEL_FRAC_BITS: u32 = 16;
+pub use crate::formats::CHANNEL_FRAC_BITS;
 
 /// The per-vertex colour or irradiance, interpolated across the triangle
 /// (notes 11.3) and written in the target's colour type.

@@ -29,33 +29,21 @@
 //! assert_eq!(sampler.sample::<Bilinear>([0.5, 0.25]), Rgb888::new(128, 128, 128));
 //! ```
 
-use embedded_graphics_core::pixelcolor::{Gray8, GrayColor, PixelColor, Rgb565, Rgb888, RgbColor};
-use fixed::types::I20F12;
-
 use crate::Error;
+use embedded_graphics_core::pixelcolor::{Gray8, GrayColor, PixelColor, Rgb565, Rgb888, RgbColor};
 
 // The texel formats and the table are here; the wraps, filters, sampler and
 // shaders are in private sibling modules, re-exported here at their paths.
 pub use super::filter::{Bilinear, Filter, Hermite, Nearest};
 pub use super::sampler::{Origin, Sampler};
-pub use super::textured::{MODULATION_FRAC_BITS, Modulated, Textured, Unfiltered};
+pub use super::textured::{Modulated, Textured, Unfiltered};
 pub use super::wrap::Wrap;
+pub use crate::formats::MODULATION_FRAC_BITS;
 
-/// A texel-space coordinate (`s = u W`): 20 integer bits (the texel index),
-/// 12 fractional bits (the filter weight). The format of the texture varyings.
-pub type TexelCoord = I20F12;
-
-/// Fractional bits of [`TexelCoord`] and of filter weights.
-pub const TEXEL_FRAC_BITS: u32 = 12;
+pub use crate::formats::{FILTERED_FRAC_BITS, FilterWeight, TEXEL_FRAC_BITS, TexelCoord};
 pub(super) const ONE: u32 = 1 << TEXEL_FRAC_BITS;
 pub(super) const FRAC_MASK: i32 = ONE as i32 - 1;
 pub(super) const HALF_TEXEL: i64 = 1 << (TEXEL_FRAC_BITS - 1);
-
-/// A filter weight: `0..=4096` for `0..=1` (12 fractional bits).
-pub type FilterWeight = u32;
-
-/// Fractional bits of a filtered channel before rounding (8.8, `0..=65280`).
-pub const FILTERED_FRAC_BITS: u32 = 8;
 
 /// Largest width or height of a [`Texture`].
 pub const MAX_TEXTURE_SIZE: usize = 1 << 14;

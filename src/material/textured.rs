@@ -8,6 +8,7 @@ use embedded_graphics_core::pixelcolor::{PixelColor, Rgb888};
 use super::filter::{Bilinear, Filter, Hermite, Nearest};
 use super::sampler::{Pow2, Sampler};
 use super::texture::{FILTERED_FRAC_BITS, TEXEL_FRAC_BITS, Texel, TexelCoord, rgb888};
+use crate::formats::MODULATION_FRAC_BITS;
 use crate::formats::{DEPTH_FINE_BITS, DepthFine, Step};
 use crate::{Corner, Shader};
 
@@ -285,9 +286,6 @@ fn nearest_span_general<C: Texel, const DEPTH: bool>(
 ) {
     crate::shader::shade_span_each::<_, 2, DEPTH>(shader, pixels, depth, var, step, z, dz);
 }
-
-/// Fractional bits of a modulation varying: 255 (full) is `1 << 15`.
-pub const MODULATION_FRAC_BITS: u32 = 15;
 
 /// A per-vertex colour channel as a modulation varying: `round(c / 255 * 2^15)`.
 #[inline]

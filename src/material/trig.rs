@@ -15,22 +15,7 @@
 //! assert!((a.to_num::<f64>() - 0.125).abs() < 1e-5);
 //! ```
 
-use fixed::types::{I2F30, I16F16, I17F15, U0F32};
-
-/// A phase in half turns (units of pi radians), 16 fractional bits:
-/// [`sin_pi`] takes `sin(pi x)` of it. Any value is valid; only the low 17
-/// bits (the phase mod 2) matter.
-pub type HalfTurns = I16F16;
-
-/// A value in `[-1, 1]` with 15 fractional bits (the output of [`sin_pi`]).
-pub type Unit = I17F15;
-
-/// A cosine in `[-1, 1]` with 30 fractional bits (the input of [`acos`]).
-pub type Cosine = I2F30;
-
-/// An angle as a fraction of a full turn, taken mod 1 (a binary angle:
-/// 2^32 units per turn, so wrapping arithmetic is arithmetic mod 2 pi).
-pub type Turns = U0F32;
+pub use crate::formats::{Cosine, HalfTurns, Turns, Unit};
 
 /// Quarter-wave table: `round(sin(pi/2 * k / 256) * 2^15)` for `k = 0..=256`.
 static QUARTER_SINE: [u16; 257] = quarter_sine_table();
