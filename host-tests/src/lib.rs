@@ -2,7 +2,7 @@
 #![warn(missing_docs)]
 
 pub mod accuracy;
-pub mod core;
+pub mod core_frame;
 pub mod metrics;
 pub mod reference;
 pub mod rng;

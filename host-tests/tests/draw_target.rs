@@ -15,15 +15,7 @@ const H: usize = 11;
 const STRIDE: usize = 16;
 const GUARD: Rgb565 = Rgb565::new(1, 2, 3);
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        fixel_host_tests::rng::splitmix64(&mut self.0)
-    }
-    fn range(&mut self, lo: i64, hi: i64) -> i64 {
-        lo + (self.next() % (hi - lo + 1) as u64) as i64
-    }
-}
+use fixel_host_tests::rng::Rng;
 
 /// The colour the pattern gives the `k`-th pixel of an area.
 fn color(k: usize) -> Rgb565 {

@@ -10,7 +10,7 @@ use embedded_graphics_core::pixelcolor::{Rgb888, RgbColor};
 use fixel::material::{Bilinear, Hermite, Nearest, Sampler, Stripes, Texture};
 use fixel::{Camera, Cull, DrawOptions, Flat, Framebuffer, Interp, Mat4, Mesh, MeshBuf, draw};
 use fixel_host_tests::accuracy::{checker, contract_failures, random_colors, run_texture};
-use fixel_host_tests::core::{CLEAR, Geometry, render};
+use fixel_host_tests::core_frame::{CLEAR, Geometry, render};
 use fixel_host_tests::metrics::{Tolerances, compare};
 use fixel_host_tests::reference::texture::sample_2d;
 use fixel_host_tests::reference::{Filter, RefMaterial, RefTexture, StripeKind, Wrap};

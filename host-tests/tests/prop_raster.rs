@@ -7,7 +7,7 @@ use embedded_graphics_core::pixelcolor::{Rgb888, RgbColor};
 use fixel::material::{Bilinear, Sampler, Texture, Textured};
 use fixel::{Cull, DrawOptions, Flat, Framebuffer, Interp, Mat4, Mesh, draw};
 use fixel_host_tests::accuracy::{contract_failures, random_colors, run_texture};
-use fixel_host_tests::core::Geometry;
+use fixel_host_tests::core_frame::Geometry;
 use fixel_host_tests::reference::{Filter, Wrap};
 use proptest::prelude::*;
 

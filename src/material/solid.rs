@@ -293,15 +293,7 @@ mod tests {
         }
     }
 
-    struct Rng(u32);
-    impl Rng {
-        fn unit(&mut self) -> f64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 17;
-            self.0 ^= self.0 << 5;
-            self.0 as f64 / 4_294_967_296.0
-        }
-    }
+    use crate::tests::Rng;
 
     #[test]
     fn bad_parameters() {

@@ -6,22 +6,10 @@ use crate::material::wrap::Axis;
 use crate::{Corner, Shader};
 use std::vec::Vec;
 
-/// xorshift32: deterministic test data.
-pub(crate) struct Rng(pub u32);
-impl Rng {
-    pub fn next(&mut self) -> u32 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 17;
-        self.0 ^= self.0 << 5;
-        self.0
-    }
-    pub fn unit(&mut self) -> f64 {
-        self.next() as f64 / 4_294_967_296.0
-    }
-}
+pub(crate) use crate::tests::Rng;
 
 fn random_texels(n: usize, seed: u32) -> Vec<Rgb888> {
-    let mut r = Rng(seed);
+    let mut r = Rng(u64::from(seed));
     (0..n)
         .map(|_| {
             let x = r.next();
@@ -87,7 +75,7 @@ fn wraps_match_reference() {
     for n in [1u32, 2, 3, 5, 8, 100, 256, 1000, 4096, 16384] {
         for w in [Wrap::Repeat, Wrap::Clamp, Wrap::Mirror] {
             let a = Axis::new(n, w);
-            let mut r = Rng(n + 7);
+            let mut r = Rng(u64::from(n) + 7);
             let check = |i: i32| {
                 assert_eq!(
                     i64::from(a.wrap(i)),
@@ -186,7 +174,7 @@ fn accuracy<F: Filter>(hermite: bool) -> f64 {
                     .wrap(wr[0], wr[1])
                     .origin(origin);
                 let shader = Textured::<_, F, Rgb888>::new(s);
-                let mut r = Rng(seed * 31 + 1);
+                let mut r = Rng(u64::from(seed) * 31 + 1);
                 for k in 0..3000 {
                     let scale = if k % 3 == 0 { 65536.0 } else { 3.0 };
                     let uv = [

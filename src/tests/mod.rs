@@ -8,17 +8,23 @@ use crate::target::DEPTH_FAR;
 use crate::*;
 use embedded_graphics_core::pixelcolor::{Gray8, GrayColor, Rgb888, RgbColor};
 
-/// xorshift64*: deterministic test randomness without dependencies.
-struct Rng(u64);
+/// xorshift64*: deterministic test randomness without dependencies, the
+/// one generator of the core's unit tests (a seed must not be 0).
+pub(crate) struct Rng(pub u64);
 impl Rng {
-    fn next(&mut self) -> u64 {
+    pub(crate) fn next(&mut self) -> u64 {
         self.0 ^= self.0 >> 12;
         self.0 ^= self.0 << 25;
         self.0 ^= self.0 >> 27;
         self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
     }
-    fn f(&mut self, lo: f32, hi: f32) -> f32 {
+    /// Uniform in `[lo, hi)`.
+    pub(crate) fn f(&mut self, lo: f32, hi: f32) -> f32 {
         lo + (hi - lo) * ((self.next() >> 40) as f32 / (1u64 << 24) as f32)
+    }
+    /// Uniform in `[0, 1)`.
+    pub(crate) fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
     }
 }
 

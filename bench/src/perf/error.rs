@@ -10,11 +10,11 @@
 //! ratio of `h` at its ends; conventions §4), plus 2^-8 texel.
 
 use super::{DrawData, Filter, H, Mode, PerfScene, Runner, SceneId, W};
-use embedded_graphics_core::pixelcolor::{PixelColor, Rgb888};
+use embedded_graphics_core::pixelcolor::Rgb888;
 use fixel::material::{Bilinear, Hermite, Nearest, Textured};
-use fixel::{Corner, Framebuffer, Interp, Shader};
+use fixel::{Corner, Framebuffer, Interp};
 use fixel_host_tests::accuracy::{self, PixelInfo, UvStats};
-use fixel_host_tests::core::Geometry;
+use fixel_host_tests::core_frame::{Geometry, Probe, Varyings};
 use fixel_host_tests::metrics::{Candidate, Comparison, Tolerances, compare};
 use fixel_host_tests::reference::clip::NATTR;
 use fixel_host_tests::reference::{
@@ -119,28 +119,6 @@ pub fn uv_info(
         }
     }
     out
-}
-
-/// A pixel of the probe target: the varyings the core interpolated there.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Varyings(pub Option<[i32; 2]>);
-
-impl PixelColor for Varyings {
-    type Raw = ();
-}
-
-/// Wraps a texture shader: same varyings, each pixel records them.
-#[derive(Debug, Clone, Copy)]
-pub struct Probe<'a, S>(pub &'a S);
-
-impl<S: Shader<2>> Shader<2> for Probe<'_, S> {
-    type Color = Varyings;
-    fn triangle(&self, corners: &[Corner; 3]) -> [[i32; 2]; 3] {
-        self.0.triangle(corners)
-    }
-    fn shade(&self, v: &[i32; 2]) -> Varyings {
-        Varyings(Some(*v))
-    }
 }
 
 /// The uv the core interpolated per pixel in `interp` (texture varyings

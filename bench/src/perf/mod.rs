@@ -11,7 +11,9 @@ pub mod peers;
 
 use embedded_graphics_core::pixelcolor::{PixelColor, Rgb565, Rgb888, RgbColor};
 use fixel::material::{Bilinear, Hermite, Nearest, Texture, Textured, Unfiltered};
-use fixel::{Camera, Cull, DrawOptions, Framebuffer, Interp, Mat4, MeshBuf, Shader, Stats, draw};
+use fixel::{
+    Cull, DrawOptions, Framebuffer, Interp, Mat4, MeshBuf, Perspective, Shader, Stats, draw,
+};
 use fixel_scenes::sphere_floor::{HEIGHT, SphereFloor, TEX, TEXTURE, WIDTH};
 use std::time::Instant;
 
@@ -180,18 +182,15 @@ pub struct PerfScene {
     pub draws: Vec<DrawData>,
 }
 
+/// The benchmark screen's camera (60 degrees, the screen's aspect).
 fn camera(eye: [f32; 3], target: [f32; 3], near: f32, far: f32) -> Mat4 {
-    Camera::look_at_perspective(
-        eye,
-        target,
-        [0.0, 1.0, 0.0],
-        60.0,
-        W as f32 / H as f32,
+    let lens = Perspective {
+        fovy_deg: 60.0,
+        aspect: W as f32 / H as f32,
         near,
         far,
-    )
-    .expect("camera")
-    .view_projection()
+    };
+    fixel_host_tests::core_frame::camera(eye, target, lens)
 }
 
 impl PerfScene {

@@ -1,7 +1,7 @@
 //! Per-pixel texture-coordinate bounds: the span bound of the contract, the
 //! tolerances, and the uv and colour statistics measured against them.
 
-use crate::core::Geometry;
+use crate::core_frame::Geometry;
 use crate::metrics::{Candidate, TOL, Tolerances, texel_diff};
 use crate::reference::clip::{ClipVertex, NATTR, clip_polygon};
 use crate::reference::raster::{is_top_left, orient, signed_area, to_window};

@@ -6,7 +6,7 @@ use super::scenes::{
     C0, C1, Case, MARBLE_OFFSET, MARBLE_SCALE, NOISE_OFFSET, NOISE_SCALE, STRIPE_DIR, Scene,
     all_cases, core_wrap, f64s, geometry, ref_material, rgb, texture, wraps,
 };
-use crate::core::{Geometry, render, uv_from_texel_varyings};
+use crate::core_frame::{Geometry, render, uv_from_texel_varyings};
 use crate::metrics::{Candidate, Comparison, Tolerances, compare};
 use crate::reference::clip::NATTR;
 use crate::reference::{Filter, RefImage, RefMaterial, RefTexture, Wrap};

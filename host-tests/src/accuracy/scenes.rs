@@ -1,11 +1,11 @@
 //! The accuracy scenes: geometry, tables, wraps and materials per scene, and
 //! the cases (scene, filter, mode) they come in.
 
-use crate::core::Geometry;
+use crate::core_frame::Geometry;
 use crate::reference::{Filter, RefMaterial, RefTexture, RefVolume, StripeKind, Wrap};
 use embedded_graphics_core::pixelcolor::{GrayColor, Rgb565, Rgb888, RgbColor};
 use fixel::material;
-use fixel::{Camera, Cull, Interp, Mat4, MeshBuf};
+use fixel::{Cull, Interp, Mat4, MeshBuf, Perspective};
 
 /// Screen size of the accuracy scenes.
 pub const SIZE: u32 = 128;
@@ -167,10 +167,15 @@ pub fn checker(w: usize, h: usize, a: [u8; 3], b: [u8; 3]) -> Vec<[u8; 3]> {
         .collect()
 }
 
-fn camera(eye: [f32; 3], target: [f32; 3], fovy: f32, near: f32, far: f32) -> Mat4 {
-    Camera::look_at_perspective(eye, target, [0.0, 1.0, 0.0], fovy, 1.0, near, far)
-        .expect("camera")
-        .view_projection()
+/// A square screen's camera (the accuracy scenes are 1:1).
+fn camera(eye: [f32; 3], target: [f32; 3], fovy_deg: f32, near: f32, far: f32) -> Mat4 {
+    let lens = Perspective {
+        fovy_deg,
+        aspect: 1.0,
+        near,
+        far,
+    };
+    crate::core_frame::camera(eye, target, lens)
 }
 
 fn sphere_geometry(seg_u: u16, seg_v: u16) -> Geometry {

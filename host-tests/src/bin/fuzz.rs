@@ -61,39 +61,26 @@ use fixel::{
 };
 use fixel::{DEPTH_FAR, MAX_SCREEN};
 
-/// splitmix64 ([`fixel_host_tests::rng::splitmix64`]) with the fuzzer's draws.
-#[derive(Clone)]
-struct Rng(u64);
+use fixel_host_tests::rng::Rng;
 
-impl Rng {
-    fn for_iteration(seed: u64, iter: u64) -> Rng {
-        let mut r = Rng(seed ^ iter.wrapping_mul(0xd1b5_4a32_d192_ed03));
-        r.next();
-        r
-    }
-    fn next(&mut self) -> u64 {
-        fixel_host_tests::rng::splitmix64(&mut self.0)
-    }
-    /// Uniform in `0..n` (`n > 0`).
-    fn below(&mut self, n: u64) -> u64 {
-        self.next() % n
-    }
-    fn usize_in(&mut self, lo: usize, hi: usize) -> usize {
-        lo + self.below((hi - lo + 1) as u64) as usize
-    }
-    fn chance(&mut self, num: u64, den: u64) -> bool {
-        self.below(den) < num
-    }
-    fn pick<T: Copy>(&mut self, v: &[T]) -> T {
-        v[self.below(v.len() as u64) as usize]
-    }
-    fn unit(&mut self) -> f32 {
-        (self.next() >> 40) as f32 / (1u64 << 24) as f32
-    }
-    fn f32_in(&mut self, lo: f32, hi: f32) -> f32 {
-        lo + (hi - lo) * self.unit()
-    }
+/// The generator of one iteration: the seed mixed with the iteration.
+fn rng_for_iteration(seed: u64, iter: u64) -> Rng {
+    let mut r = Rng(seed ^ iter.wrapping_mul(0xd1b5_4a32_d192_ed03));
+    r.next();
+    r
+}
+
+/// The fuzzer's own draws on top of [`Rng`].
+trait Draws {
     /// A finite value: mostly ordinary, sometimes extreme.
+    fn finite(&mut self, scale: f32) -> f32;
+    /// Any value, NaN and infinities included.
+    fn any_f32(&mut self) -> f32;
+    /// A size: small, at a limit, or huge.
+    fn size(&mut self) -> usize;
+}
+
+impl Draws for Rng {
     fn finite(&mut self, scale: f32) -> f32 {
         match self.below(16) {
             0 => self.pick(&EXTREME_FINITE),
@@ -102,7 +89,6 @@ impl Rng {
             _ => self.f32_in(-scale, scale),
         }
     }
-    /// Any value, NaN and infinities included.
     fn any_f32(&mut self) -> f32 {
         match self.below(8) {
             0 => self.pick(&NON_FINITE),
@@ -110,7 +96,6 @@ impl Rng {
             _ => self.finite(4.0),
         }
     }
-    /// A size: small, at a limit, or huge.
     fn size(&mut self) -> usize {
         match self.below(10) {
             0 => self.pick(&HUGE_SIZES),
@@ -1159,7 +1144,7 @@ fn constructors(r: &mut Rng) -> Check {
 /// One iteration: constructors, then a scene (twice every fourth iteration:
 /// the same bits both times).
 fn iteration(seed: u64, iter: u64) -> Result<Outcome, String> {
-    let mut r = Rng::for_iteration(seed, iter);
+    let mut r = rng_for_iteration(seed, iter);
     constructors(&mut r)?;
     let start = r.clone();
     let out = scene(&mut r)?;

@@ -6,8 +6,27 @@
 use crate::metrics::Candidate;
 use crate::reference::{self, DrawCall, M4, RefMaterial, RefScene};
 use embedded_graphics_core::pixelcolor::{PixelColor, Rgb888, RgbColor};
-use fixel::{Corner, Cull, DrawOptions, Framebuffer, Interp, Mat4, Mesh, Shader, Stats, draw};
+use fixel::{
+    Camera, Corner, Cull, DrawOptions, Framebuffer, Interp, Mat4, Mesh, Perspective, Shader, Stats,
+    draw,
+};
 use image::RgbImage;
+
+/// The view-projection of a camera at `eye` looking at `target` (y up) with
+/// `lens`: the tests' and benchmarks' one camera helper.
+///
+/// ```
+/// use fixel::Perspective;
+/// let lens = Perspective { fovy_deg: 60.0, aspect: 1.0, near: 0.5, far: 10.0 };
+/// let m = fixel_host_tests::core_frame::camera([0.0, 0.0, 3.0], [0.0; 3], lens);
+/// let p = m.transform([0.0, 0.0, 0.0]);
+/// assert!(p[3] > 0.0 && p[0].abs() < 1e-6);
+/// ```
+pub fn camera(eye: [f32; 3], target: [f32; 3], lens: Perspective) -> Mat4 {
+    Camera::new(eye, target, [0.0, 1.0, 0.0], lens)
+        .expect("camera")
+        .view_projection()
+}
 
 /// A mesh with its transform, culling and depth setting: one draw call,
 /// owned, so both renderers can read it.
