@@ -145,13 +145,28 @@ impl<const V: usize, const T: usize> MeshBuf<V, T> {
                 self.push_vertex([x, y, z], uv)?;
             }
         }
-        let row = nx + 1;
-        for j in 0..nz {
-            for i in 0..nx {
+        // Facing +y: (a, c, b) and (b, c, d).
+        self.push_cells(base, nx, nz, |a, b, c, d| [[a, c, b], [b, c, d]])
+    }
+
+    /// The two triangles `wind(a, b, c, d)` of each of the `cols x rows`
+    /// cells of a lattice of vertices from `base`, row-major with `cols + 1`
+    /// per row: `b` right of `a`, `c` below `a`, `d` right of `c`.
+    fn push_cells(
+        &mut self,
+        base: u16,
+        cols: u16,
+        rows: u16,
+        wind: impl Fn(u16, u16, u16, u16) -> [[u16; 3]; 2],
+    ) -> Result<(), Error> {
+        let row = cols + 1;
+        for j in 0..rows {
+            for i in 0..cols {
                 let a = base + j * row + i;
                 let (b, c) = (a + 1, a + row);
-                self.push_triangle([a, c, b])?;
-                self.push_triangle([b, c, c + 1])?;
+                for t in wind(a, b, c, c + 1) {
+                    self.push_triangle(t)?;
+                }
             }
         }
         Ok(())
@@ -224,16 +239,8 @@ impl<const V: usize, const T: usize> MeshBuf<V, T> {
                 self.push_vertex(p, uv)?;
             }
         }
-        let row = seg_u + 1;
-        for j in 0..seg_v {
-            for i in 0..seg_u {
-                let a = base + j * row + i;
-                let (b, c) = (a + 1, a + row);
-                self.push_triangle([a, b, c])?;
-                self.push_triangle([b, c + 1, c])?;
-            }
-        }
-        Ok(())
+        // Counter-clockwise seen from outside: (a, b, c) and (b, d, c).
+        self.push_cells(base, seg_u, seg_v, |a, b, c, d| [[a, b, c], [b, d, c]])
     }
 
     /// An axis-aligned cube from -1 to 1: 24 vertices (4 per face, each face
