@@ -12,7 +12,7 @@ use crate::mode::{DepthMode, Interpolation};
 use crate::render::{DrawOptions, Stats, draw_triangles};
 use crate::setup::{Cull, bounds_unchecked};
 use crate::target::MAX_SCREEN;
-use crate::vertex::{CACHE, VertexCache, VertexStage, fan};
+use crate::vertex::{CACHE, Corners, VertexCache, VertexStage, fan};
 use crate::{Error, Framebuffer, Mat4, Mesh, Shader};
 
 /// Per-band triangle lists of one draw call, in caller-supplied storage,
@@ -239,26 +239,19 @@ fn band_range<const K: usize>(
     band_rows: usize,
 ) -> Option<(usize, usize)> {
     let idx = mesh.triangle(t)?.indices();
-    let v = idx.map(|i| stage.get(i));
-    let codes = v.map(|v| v.code);
-    if codes[0] & codes[1] & codes[2] != 0 {
-        return None;
-    }
     let last = height.div_ceil(band_rows) - 1;
     // The set-up's own test, on the whole screen: the same rows it will walk.
     let vp = *stage.viewport();
     let screen = (0, height as i32 - 1);
-    let [Some(a), Some(b), Some(c)] = v.map(|v| v.win) else {
-        let (first, last_row) = clipped_rows(stage, idx, codes, cull, screen)?;
-        return Some((
-            first as usize / band_rows,
-            (last_row as usize / band_rows).min(last),
-        ));
+    let (first, last_row) = match stage.corners(idx) {
+        Corners::Outside => return None,
+        Corners::Clip(codes) => clipped_rows(stage, idx, codes, cull, screen)?,
+        Corners::Window([a, b, c]) => {
+            bounds_unchecked([(a.x, a.y), (b.x, b.y), (c.x, c.y)], cull, &vp, screen)
+                .ok()?
+                .rows
+        }
     };
-    let (first, last_row) =
-        bounds_unchecked([(a.x, a.y), (b.x, b.y), (c.x, c.y)], cull, &vp, screen)
-            .ok()?
-            .rows;
     Some((
         first as usize / band_rows,
         (last_row as usize / band_rows).min(last),

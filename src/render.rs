@@ -6,7 +6,7 @@ use crate::mesh::MeshTriangle;
 use crate::mode::{AnyDepth, DepthMode, Interpolation};
 use crate::setup::{Bounds, Cull, Skip, bounds_unchecked, setup_unchecked};
 use crate::span::{Interp, raster};
-use crate::vertex::{CACHE, VertexCache, VertexStage, Viewport, WinVertex, fan};
+use crate::vertex::{CACHE, Corners, VertexCache, VertexStage, Viewport, WinVertex, fan};
 use crate::{Framebuffer, Mat4, Mesh, Shader};
 
 /// Options of a draw call, fixed for all its triangles. `I` and `D` choose
@@ -228,16 +228,16 @@ fn draw_mesh<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool, 
     for ti in triangles {
         let Some(t) = mesh.triangle(ti) else { continue };
         stats.triangles += 1;
-        let idx = t.indices();
-        let tv = idx.map(|i| stage.get(i));
-        let codes = tv.map(|v| v.code);
-        if codes[0] & codes[1] & codes[2] != 0 {
-            stats.clipped_away += 1;
-            continue;
-        }
-        let [Some(a), Some(b), Some(c)] = tv.map(|v| v.win) else {
-            clipped::<S, N, I, DEPTH, K>(fb, &stage, &t, codes, shader, opts, &mut stats);
-            continue;
+        let [a, b, c] = match stage.corners(t.indices()) {
+            Corners::Outside => {
+                stats.clipped_away += 1;
+                continue;
+            }
+            Corners::Clip(codes) => {
+                clipped::<S, N, I, DEPTH, K>(fb, &stage, &t, codes, shader, opts, &mut stats);
+                continue;
+            }
+            Corners::Window(w) => w,
         };
         // Skip culled, empty and off-band triangles before any varying is made.
         let bounds =

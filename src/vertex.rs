@@ -181,6 +181,17 @@ pub struct Transformed {
     pub win: Option<WinVertex<0>>,
 }
 
+/// What the vertex stage says of a triangle's corners ([`VertexStage::corners`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Corners {
+    /// All three outside one plane: nothing of it can be drawn.
+    Outside,
+    /// Some corner outside a plane (their outcodes): the triangle needs clipping.
+    Clip([u8; 3]),
+    /// Every corner inside every plane, at these window positions.
+    Window([WinVertex<0>; 3]),
+}
+
 /// The post-transform cache of a draw call, direct-mapped by vertex index,
 /// in storage the caller owns: `K` entries of 36 bytes (`K` a power of two;
 /// another `K` fails to compile), and the draw's transform, viewport and
@@ -313,6 +324,21 @@ impl<'m, 'c, const K: usize> VertexStage<'m, 'c, K> {
             self.miss(i, slot);
         }
         self.cache.entries[slot]
+    }
+
+    /// The corners of triangle `idx` as the vertex stage sees them: the
+    /// one trivial reject and pre-filter of the draw and the binning.
+    #[inline(always)]
+    pub fn corners(&mut self, idx: [u16; 3]) -> Corners {
+        let v = idx.map(|i| self.get(i));
+        let codes = v.map(|v| v.code);
+        if codes[0] & codes[1] & codes[2] != 0 {
+            return Corners::Outside;
+        }
+        match v.map(|v| v.win) {
+            [Some(a), Some(b), Some(c)] => Corners::Window([a, b, c]),
+            _ => Corners::Clip(codes),
+        }
     }
 
     /// Transforms vertex `i` into cache slot `slot`. Out of line: the

@@ -22,7 +22,9 @@ use fixel::material::{
     Bilinear, Hermite, Marble, NOISE_16, Nearest, NoiseShader, Sampler, SmoothStripes, SphereMap,
     Stripes, Texture, Textured, ValueNoise, Volume, Wrap,
 };
-use fixel::{Camera, Cull, DrawOptions, Framebuffer, Interp, Mat4, Mesh, MeshBuf, Stats, draw};
+use fixel::{
+    Camera, Cull, DrawOptions, Framebuffer, Interp, Mat4, Mesh, MeshBuf, Perspective, Stats, draw,
+};
 use image::codecs::gif::{GifEncoder, Repeat};
 use image::{Delay, Frame, RgbaImage};
 
@@ -142,9 +144,16 @@ fn core_err(what: &str) -> impl Fn(fixel::Error) -> CliError + '_ {
     move |e| CliError::new(format!("demo {what}: {e}"))
 }
 
-/// Column-major rotation about z.
+/// The view-projection of a camera at `eye` looking at `target` (y up,
+/// near plane 0.1).
 fn camera(eye: [f32; 3], target: [f32; 3], fovy: f32, aspect: f32, far: f32) -> Result<Mat4> {
-    Camera::look_at_perspective(eye, target, [0.0, 1.0, 0.0], fovy, aspect, 0.1, far)
+    let lens = Perspective {
+        fovy_deg: fovy,
+        aspect,
+        near: 0.1,
+        far,
+    };
+    Camera::new(eye, target, [0.0, 1.0, 0.0], lens)
         .map(|c| c.view_projection())
         .map_err(core_err("camera"))
 }
