@@ -140,6 +140,23 @@ pub fn floor_i32(x: f32) -> i32 {
     }
 }
 
+/// `floor` of an `f64` without `std` (values past 4e18, already whole, are
+/// returned unchanged; NaN as is): the set-up of the solid and volume
+/// textures, once per shader.
+///
+/// ```
+/// assert_eq!(fixel::fmath::floor_f64(-2.5), -3.0);
+/// assert_eq!(fixel::fmath::floor_f64(7.0), 7.0);
+/// ```
+#[inline]
+pub fn floor_f64(x: f64) -> f64 {
+    if !(x.abs() < 4.0e18) {
+        return x;
+    }
+    let t = x as i64 as f64;
+    if t > x { t - 1.0 } else { t }
+}
+
 /// `floor(x * 2^frac)` as an `i64`, exactly, from the bits of `x` (no float
 /// operation, so no soft-float call on FPU-less cores); saturates past
 /// `i64`, NaN gives 0. `frac` at most 62.

@@ -26,7 +26,8 @@ use core::marker::PhantomData;
 use embedded_graphics_core::pixelcolor::{Gray8, PixelColor, Rgb888, RgbColor};
 
 use super::trig::{HalfTurns, sin_pi};
-use super::volume::{ValueNoise, floor_f64};
+use super::volume::ValueNoise;
+use crate::fmath::floor_f64;
 use crate::{Corner, Error, Shader};
 
 /// The stripe phase of three points, `dot(p, dir) / w` with `dir_w = dir / w`,

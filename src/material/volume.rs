@@ -25,6 +25,7 @@ use embedded_graphics_core::pixelcolor::{Gray8, GrayColor, PixelColor, Rgb888};
 use super::filter::{Filter, lerp};
 use super::texture::{FILTERED_FRAC_BITS, TEXEL_FRAC_BITS, Texel, TexelCoord, check_size, rgb888};
 use super::wrap::{Axis, Wrap};
+use crate::fmath::floor_f64;
 use crate::{Corner, Error, Shader};
 
 /// Largest width, height or depth of a [`Volume`].
@@ -168,16 +169,6 @@ impl<'a, C: Copy> VolumeSampler<'a, C> {
         let (p0, p1) = (plane(z0), plane(z1));
         core::array::from_fn(|k| (lerp(p0[k], p1[k], w[2]) + (1 << 15)) >> 16)
     }
-}
-
-/// `floor` of a finite `f64` (values past 2^62 are returned unchanged; NaN as is).
-#[inline]
-pub(crate) fn floor_f64(x: f64) -> f64 {
-    if !(x.abs() < 4.0e18) {
-        return x;
-    }
-    let t = x as i64 as f64;
-    if t > x { t - 1.0 } else { t }
 }
 
 /// A volume texture at the interpolated object-space point, filter `F`
