@@ -188,7 +188,8 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
         let (du, dv) = ((step[0] >> 28) as u32, (step[1] >> 28) as u32);
         // The common square sizes with their masks as constants: the texel
         // is two bit-field extracts, an `or` and a load, and the loop keeps
-        // everything in registers.
+        // everything in registers. (Not on ARMv6-M, whose eight low
+        // registers spill either way: there they would only add code.)
         macro_rules! sized {
             ($($l:literal),*) => {
                 match (lw, lh) {
@@ -205,7 +206,9 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
                 }
             };
         }
-        sized!(5, 6, 7, 8);
+        if cfg!(not(fixel_mul16)) {
+            sized!(5, 6, 7, 8);
+        }
         let mw = (1u32 << lw) - 1;
         if lw + lh <= 16 {
             // `v` times the width (exact modulo 2^32): the low `lh` bits of
