@@ -424,23 +424,9 @@ pub(crate) fn setup_unchecked<const N: usize>(
     let half_unit = 1i64 << (DEPTH_FINE_BITS - 1);
     let zk = DEPTH_FINE_BITS - DEPTH_FRAC_BITS;
     let dz = [v1.z - v0.z, v2.z - v0.z];
-    // Depth's step per pixel: sum_k dz_k a_k / D, a_k the change of B_k per
-    // pixel, a_k / D in 2^-30 through the reciprocal of D' (no division):
-    // a_k 2^up mant >> (shift + 32 + extra - 30), the 2^up folded into the
-    // shift. Large only on slivers (whose rows are a pixel or two), where it
-    // saturates.
+    // a_k 2^up mant >> (shift + 32 + extra - 30): the 2^up folded into the shift.
     let rs = (inv_area.shift + 32 + extra - BARY_BITS) as i32 - up as i32;
-    let step = |f: &BaryFn| {
-        let p = i128::from(f.a) * i128::from(inv_area.mant);
-        if rs >= 0 {
-            p >> rs
-        } else {
-            (p << (-rs).min(40)).clamp(-(1 << 100), 1 << 100)
-        }
-    };
-    let (s1, s2) = (step(&f1), step(&f2));
-    let dz_dx = ((mul_bary(dz[0].into(), s1) + mul_bary(dz[1].into(), s2)) << zk)
-        .clamp(i128::from(i32::MIN), i128::from(i32::MAX)) as i32;
+    let dz_dx = depth_step([&f1, &f2], dz, inv_area.mant, rs, false);
     Triangle {
         edges,
         rows,
@@ -459,6 +445,44 @@ pub(crate) fn setup_unchecked<const N: usize>(
         hi,
         dz_dx,
     }
+}
+
+/// Depth's change per pixel to the right in [`DepthFine`] units:
+/// `sum_k dz_k a_k / D` (`a_k` the change of `B_k` per pixel) in 2^-30
+/// through the reciprocal of `D'` (no division), `(a_k mant) >> rs` with
+/// `rs` folding in `D`'s scaling. Large only on slivers (whose rows are a
+/// pixel or two), where it saturates. `wide` forces the 128-bit path (the
+/// tests check that both give the same value).
+pub(crate) fn depth_step(f: [&BaryFn; 2], dz: [i32; 2], mant: u32, rs: i32, wide: bool) -> i32 {
+    let zk = DEPTH_FINE_BITS - DEPTH_FRAC_BITS;
+    // The common case in 64 bits, with the same values: a_k = e_k 2^16 (e_k
+    // an i32), so a_k mant >> rs = e_k mant >> (rs - 16); with |s_k| < 2^38
+    // each dz_k s_k (|dz_k| < 2^24) fits an i64. (No 128-bit product, which
+    // is a dozen library calls on ARMv6-M.)
+    let narrow = |f: &BaryFn| -> Option<i64> {
+        let rs16 = u32::try_from(rs - ATTR_BITS as i32).ok()?;
+        let e = i32::try_from(f.a >> ATTR_BITS).ok()?;
+        let s = mul_iu(e, mant) >> rs16.min(63);
+        (s.unsigned_abs() < 1 << 38).then_some(s)
+    };
+    if !wide
+        && dz.iter().all(|d| d.unsigned_abs() < 1 << 24)
+        && let (Some(s1), Some(s2)) = (narrow(f[0]), narrow(f[1]))
+    {
+        let t = (mul_wrapping(s1, dz[0]) >> BARY_BITS) + (mul_wrapping(s2, dz[1]) >> BARY_BITS);
+        return (t << zk).clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32;
+    }
+    let step = |f: &BaryFn| {
+        let p = i128::from(f.a) * i128::from(mant);
+        if rs >= 0 {
+            p >> rs.min(127)
+        } else {
+            (p << (-rs).min(40)).clamp(-(1 << 100), 1 << 100)
+        }
+    };
+    let (s1, s2) = (step(f[0]), step(f[1]));
+    ((mul_bary(dz[0].into(), s1) + mul_bary(dz[1].into(), s2)) << zk)
+        .clamp(i128::from(i32::MIN), i128::from(i32::MAX)) as i32
 }
 
 impl<const N: usize> Triangle<N> {

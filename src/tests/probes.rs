@@ -256,3 +256,37 @@ fn stage_functions_skip_what_the_vertex_stage_cannot_produce() {
         Some(Skip::Offscreen)
     );
 }
+
+#[test]
+fn depth_step_in_64_bits_equals_the_128_bit_one() {
+    use crate::setup::{BaryFn, depth_step};
+    let mut r = Rng(12345);
+    let (mut narrow, mut n) = (0, 0);
+    while n < 200_000 {
+        n += 1;
+        let mut e = || (r.next() as i32) >> (r.next() % 32);
+        let f = [e(), e()].map(|e| BaryFn {
+            a: i64::from(e) << 16,
+            b: 0,
+            c: 0,
+        });
+        let dz = [
+            (r.next() as i32) >> 8,
+            (r.next() as i32) >> (8 + r.next() % 24),
+        ];
+        let mant = (r.next() as u32) | 1 << 31;
+        let rs = (r.next() % 72) as i32 - 6;
+        let wide = depth_step([&f[0], &f[1]], dz, mant, rs, true);
+        let fast = depth_step([&f[0], &f[1]], dz, mant, rs, false);
+        assert_eq!(fast, wide, "{f:?} {dz:?} {mant:#x} {rs}");
+        // Whether the 64-bit path took it (|e mant >> (rs - 16)| < 2^38 for both).
+        let small = |f: &BaryFn| {
+            let p = i128::from(f.a >> 16) * i128::from(mant);
+            (p >> (rs - 16).clamp(0, 127)).unsigned_abs() < 1 << 38
+        };
+        narrow +=
+            usize::from(rs >= 16 && dz[0].unsigned_abs() < 1 << 24 && small(&f[0]) && small(&f[1]));
+    }
+    // Both paths were exercised.
+    assert!(narrow > 20_000 && narrow < 190_000, "{narrow}");
+}
