@@ -71,7 +71,9 @@ impl Edge {
         let half = SUBPIXEL_ONE / 2;
         let top_left = dy < 0 || (dy == 0 && dx > 0);
         Edge {
-            a: -(i64::from(dy) << SUBPIXEL_BITS),
+            // (Negated in 32 bits, |dy| < 2^23: LLVM makes `-(x << 8)` an
+            // `i64` multiply by -256, a library call on ARMv6-M.)
+            a: i64::from(dy.wrapping_neg()) << SUBPIXEL_BITS,
             b: i64::from(dx) << SUBPIXEL_BITS,
             c: mul_ii(dx, half - ay) - mul_ii(dy, half - ax),
             bias: if top_left { 0 } else { -1 },
@@ -285,7 +287,7 @@ fn bary_fn(p0: (i32, i32), p2: (i32, i32)) -> BaryFn {
     // B = (P.x - x0) ey - (P.y - y0) ex at the centre P = (px + 1/2, py + 1/2).
     BaryFn {
         a: i64::from(ey) << ATTR_BITS,
-        b: -(i64::from(ex) << ATTR_BITS),
+        b: i64::from(ex.wrapping_neg()) << ATTR_BITS, // |ex| < 2^31: exact
         c: mul_ii(half - p0.0, ey) - mul_ii(half - p0.1, ex),
     }
 }

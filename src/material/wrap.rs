@@ -2,6 +2,7 @@
 //! and the per-axis maths that reduce an index or a triangle's varyings.
 
 use super::texture::TEXEL_FRAC_BITS;
+use crate::formats::mul_wrapping;
 
 /// What happens to a texel index outside `0..n` on one axis (conventions §5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -124,7 +125,17 @@ impl Axis {
         };
         let n = i64::from(self.n);
         q.map(|x| {
-            let s = x.saturating_sub(k).saturating_mul(n) >> (32 - TEXEL_FRAC_BITS);
+            let r = x.saturating_sub(k);
+            // |r| < 2^47 (every coordinate of a real mesh) times n <= 2^14
+            // cannot overflow: a product of 32-bit pieces, no saturation
+            // check (a 64 x 64-bit library call on ARMv6-M, so there only);
+            // the same value.
+            let p = if cfg!(fixel_mul16) && r.unsigned_abs() < 1 << 47 {
+                mul_wrapping(r, self.n as i32)
+            } else {
+                r.saturating_mul(n)
+            };
+            let s = p >> (32 - TEXEL_FRAC_BITS);
             s.saturating_sub(shift)
                 .clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
         })
