@@ -279,6 +279,30 @@ pub fn clz(x: u32) -> u32 {
     }
 }
 
+/// `x.leading_zeros()` for a `u64`, from [`clz`] of its halves.
+///
+/// ```
+/// assert_eq!((fixel::formats::clz64(0), fixel::formats::clz64(1 << 40), fixel::formats::clz64(3)), (64, 23, 62));
+/// ```
+#[inline(always)]
+pub fn clz64(x: u64) -> u32 {
+    if cfg!(all(fixel_mul16, not(fixel_small))) {
+        clz64_halves(x)
+    } else {
+        x.leading_zeros()
+    }
+}
+
+#[inline(always)]
+fn clz64_halves(x: u64) -> u32 {
+    let hi = (x >> 32) as u32;
+    if hi != 0 {
+        clz_search(hi)
+    } else {
+        32 + clz_search(x as u32)
+    }
+}
+
 #[inline(always)]
 fn clz_search(x: u32) -> u32 {
     if x == 0 {
@@ -354,7 +378,7 @@ impl Recip {
     #[inline]
     pub fn new(x: u64) -> Recip {
         let x = x.max(1);
-        let bits = 64 - x.leading_zeros(); // 1..=64
+        let bits = 64 - clz64(x); // 1..=64
         // x' = x 2^k with k = 32 - bits (may be negative), r = 2^63 / x':
         // a / x = a 2^k / x' = (a r) >> (63 - k) = (a r) >> (31 + bits).
         let xn = if bits > 32 {
@@ -431,6 +455,11 @@ mod tests {
                 assert_eq!(shr_low32_short(wide, s), (wide >> s) as i32);
             }
             assert_eq!(clz_search(a as u32), (a as u32).leading_zeros());
+            assert_eq!(clz64_halves(wide as u64), (wide as u64).leading_zeros());
+            assert_eq!(
+                clz64_halves(a as u32 as u64),
+                u64::from(a as u32).leading_zeros()
+            );
             assert_eq!(mul_ii_halves(a, b), i64::from(a) * i64::from(b), "{a} {b}");
             assert_eq!(
                 mul_iu_halves(a, b as u32),

@@ -17,8 +17,8 @@
 
 use crate::formats::{
     ATTR_BITS, ATTR_ONE, BARY_BITS, Bary, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS,
-    PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz, mul_ii, mul_iu, mul_wrapping, recip_norm,
-    shr_low32, shr_low32_short,
+    PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz, clz64, mul_ii, mul_iu, mul_wrapping,
+    recip_norm, shr_low32, shr_low32_short,
 };
 use crate::vertex::{Viewport, WinVertex};
 
@@ -281,8 +281,15 @@ pub struct Sample<const N: usize> {
 /// a function of the pixel: `(P - P0) x (P2 - P0)`.
 /// Coordinates under 2^30 in magnitude (within [`ATTR_FINE_LIMIT`]), so
 /// differences and products have 32-bit factors.
-fn bary_fn(p0: (i32, i32), p2: (i32, i32)) -> BaryFn {
+/// With `neg`, the function negated (exactly: the edge's differences are
+/// negated in 32 bits, |.| < 2^31).
+fn bary_fn(p0: (i32, i32), p2: (i32, i32), neg: bool) -> BaryFn {
     let (ex, ey) = (p2.0.wrapping_sub(p0.0), p2.1.wrapping_sub(p0.1));
+    let (ex, ey) = if neg {
+        (ex.wrapping_neg(), ey.wrapping_neg())
+    } else {
+        (ex, ey)
+    };
     let half = ATTR_ONE / 2;
     // B = (P.x - x0) ey - (P.y - y0) ex at the centre P = (px + 1/2, py + 1/2).
     BaryFn {
@@ -378,19 +385,12 @@ pub(crate) fn setup_unchecked<const N: usize>(
         d = snapped_area;
     }
     // B_1 = (P - P0) x (P2 - P0), B_2 = (P1 - P0) x (P - P0).
-    let b1 = bary_fn(p[0], p[2]);
-    let b2 = {
-        let f = bary_fn(p[0], p[1]);
-        BaryFn {
-            a: -f.a,
-            b: -f.b,
-            c: -f.c,
-        }
-    };
+    let b1 = bary_fn(p[0], p[2], false);
+    let b2 = bary_fn(p[0], p[1], true);
     // B_k, D scaled up (exactly) so that D is in [2^60, 2^62): the high
     // word of B_k (shifted once more when D >= 2^61) is then B_k over a
     // 29-bit D' = D >> (32 + extra), with no 64-bit shift per pixel.
-    let bits = 64 - d.leading_zeros();
+    let bits = 64 - clz64(d as u64);
     let up = 61u32.saturating_sub(bits);
     let extra = bits.saturating_sub(61);
     // (The scaled coefficients may wrap on slivers; values near the
@@ -419,7 +419,7 @@ pub(crate) fn setup_unchecked<const N: usize>(
         let sat = |d: i64| d.clamp(i64::from(i32::MIN) + 1, i64::from(i32::MAX)) as i32;
         dvar[0][k] = sat(d1);
         dvar[1][k] = sat(d2);
-        vbits[k] = 32 - (dvar[0][k].unsigned_abs() | dvar[1][k].unsigned_abs()).leading_zeros();
+        vbits[k] = 32 - clz(dvar[0][k].unsigned_abs() | dvar[1][k].unsigned_abs());
         lo[k] = v0.var[k].min(v1.var[k]).min(v2.var[k]);
         hi[k] = v0.var[k].max(v1.var[k]).max(v2.var[k]);
     }

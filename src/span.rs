@@ -132,10 +132,12 @@ impl FloorDda {
 #[inline]
 fn floor_divmod(n: i64, d: i64) -> (i64, i64) {
     // `checked_` so that no panic path is compiled in (d is never 0 here).
-    let q = match (i32::try_from(n), i32::try_from(d)) {
-        (Ok(n32), Ok(d32)) => n32.checked_div_euclid(d32).map_or(0, i64::from),
-        _ => n.checked_div_euclid(d).unwrap_or(0),
-    };
+    if let (Ok(n32), Ok(d32)) = (i32::try_from(n), i32::try_from(d)) {
+        // The remainder in 32 bits too (|q d| <= |n| + d): no 64-bit multiply.
+        let q = n32.checked_div_euclid(d32).unwrap_or(0);
+        return (q.into(), n32.wrapping_sub(q.wrapping_mul(d32)).into());
+    }
+    let q = n.checked_div_euclid(d).unwrap_or(0);
     (q, n.wrapping_sub(q.wrapping_mul(d)))
 }
 
