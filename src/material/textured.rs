@@ -245,21 +245,15 @@ fn nearest_loop<C: Texel, const DEPTH: bool>(
     texel: impl Fn(u32, u32) -> C,
 ) {
     if DEPTH {
-        // Two exits (either slice ends) and the latch: LLVM's Cortex-M
-        // unroller leaves such a loop alone, and the loop keeps its
-        // invariants in registers (unrolled 4x, it spilled them).
-        let Some(depth) = depth.get_mut(..pixels.len()) else {
-            return;
-        };
-        let mut ps = pixels.iter_mut();
-        for d in depth.iter_mut() {
+        for (p, d) in pixels.iter_mut().zip(depth.iter_mut()) {
+            // An empty barrier: LLVM's Cortex-M unroller leaves a loop with
+            // one alone, and the loop keeps its invariants in registers
+            // (unrolled 4x, it spilled them). It emits no instruction.
+            core::hint::black_box(());
             let zz = (z >> DEPTH_FINE_BITS) as u16;
             if zz < *d {
-                let Some(p) = ps.next() else { break };
                 *d = zz;
                 *p = texel(u, v);
-            } else if ps.next().is_none() {
-                break;
             }
             u = u.wrapping_add(du);
             v = v.wrapping_add(dv);
