@@ -364,6 +364,20 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
 ) {
     let len_all = pixels.len();
     let seg = 1usize << log2;
+    if !cfg!(fixel_small) && (2..=seg).contains(&len_all) {
+        // One segment (most rows): its two knots, as the loop below takes
+        // them, without the loop's bookkeeping. (Two more copies of the
+        // knot: not in builds for size.)
+        let a = tri.resolve(start);
+        let b = tri.resolve(&bary_add(*start, tri.bary_step(len_all as i32 - 1)));
+        let mut dv = [0; N];
+        for k in 0..N {
+            dv[k] = step(a.var[k], b.var[k], log2, len_all - 1);
+        }
+        let dd: &mut [u16] = if DEPTH { depth } else { &mut [] };
+        fill::<S, N, DEPTH>(shader, pixels, dd, a, dv, tri.dz_dx);
+        return;
+    }
     let d = tri.bary_step(seg as i32);
     // Knot by knot: the row's first pixel, then each segment's end — the
     // next one's first pixel for a whole segment, the row's last pixel for
