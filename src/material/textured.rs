@@ -8,8 +8,7 @@ use embedded_graphics_core::pixelcolor::{PixelColor, Rgb888};
 use super::filter::{Bilinear, Filter, Hermite, Nearest};
 use super::sampler::{Pow2, Sampler};
 use super::texture::{FILTERED_FRAC_BITS, TEXEL_FRAC_BITS, Texel, TexelCoord, rgb888};
-use crate::formats::MODULATION_FRAC_BITS;
-use crate::formats::{DEPTH_FINE_BITS, DepthFine, Step};
+use crate::formats::{DEPTH_FINE_BITS, DepthFine, MODULATION_FRAC_BITS, Step};
 use crate::{Corner, Shader};
 
 /// A filtered texture at the interpolated uv, in any output colour `O`.
