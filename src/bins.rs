@@ -8,7 +8,7 @@
 //! bit-identical to drawing every triangle.
 
 use crate::clip::Polygon;
-use crate::mode::{DepthMode, Interpolation};
+use crate::mode::{DepthMode, Interpolation, VertexPath};
 use crate::render::{DrawOptions, Stats, draw_triangles};
 use crate::setup::{Cull, bounds_unchecked};
 use crate::target::MAX_SCREEN;
@@ -55,13 +55,13 @@ impl<'s, const B: usize> Bins<'s, B> {
     /// the screen needs more than `B` bands, the mesh has more than 65536
     /// triangles, or `storage` cannot hold the lists ([`bin_storage_len`]
     /// entries always can). Keeps a post-transform cache of
-    /// [`CACHE`] entries on its stack (2,480 bytes); [`Bins::new_cached`]
+    /// [`CACHE`] entries on its stack (2,488 bytes); [`Bins::new_cached`]
     /// takes one the caller owns.
-    pub fn new<I: Interpolation, D: DepthMode>(
+    pub fn new<I: Interpolation, D: DepthMode, V: VertexPath>(
         storage: &'s mut [u16],
         mesh: &Mesh<'_>,
         mvp: &Mat4,
-        opts: &DrawOptions<I, D>,
+        opts: &DrawOptions<I, D, V>,
         width: usize,
         height: usize,
         band_rows: usize,
@@ -90,12 +90,12 @@ impl<'s, const B: usize> Bins<'s, B> {
     /// assert!((0..15).all(|k| mine.band(k) == theirs.band(k)));
     /// ```
     #[allow(clippy::too_many_arguments)]
-    pub fn new_cached<I: Interpolation, D: DepthMode, const K: usize>(
+    pub fn new_cached<I: Interpolation, D: DepthMode, V: VertexPath, const K: usize>(
         storage: &'s mut [u16],
         cache: &mut VertexCache<K>,
         mesh: &Mesh<'_>,
         mvp: &Mat4,
-        opts: &DrawOptions<I, D>,
+        opts: &DrawOptions<I, D, V>,
         width: usize,
         height: usize,
         band_rows: usize,
@@ -121,7 +121,7 @@ impl<'s, const B: usize> Bins<'s, B> {
                 capacity: 1 << 16,
             });
         }
-        let mut stage = VertexStage::new(mesh, mvp, width, height, cache);
+        let mut stage = VertexStage::<K, V>::new(mesh, mvp, width, height, cache);
         let mut counts = [0u32; B];
         for t in 0..mesh.len() {
             if let Some((b0, b1)) = band_range(&mut stage, mesh, t, opts.cull, height, band_rows) {
@@ -230,8 +230,8 @@ pub const fn band_count(height: usize, band_rows: usize) -> usize {
 /// (outside one clip plane, culled, or covering no pixel row). A triangle
 /// that needs clipping is clipped here as the draw will clip it, and given
 /// the bands of its pieces' rows.
-fn band_range<const K: usize>(
-    stage: &mut VertexStage<'_, '_, K>,
+fn band_range<const K: usize, V: VertexPath>(
+    stage: &mut VertexStage<'_, '_, K, V>,
     mesh: &Mesh<'_>,
     t: usize,
     cull: Cull,
@@ -261,21 +261,21 @@ fn band_range<const K: usize>(
 /// The rows the pieces of a clipped triangle cover (the render stage's
 /// clipping and fan, on positions alone: the same bits), or `None`.
 #[inline(never)]
-fn clipped_rows<const K: usize>(
-    stage: &VertexStage<'_, '_, K>,
+fn clipped_rows<const K: usize, V: VertexPath>(
+    stage: &VertexStage<'_, '_, K, V>,
     idx: [u16; 3],
     codes: [u8; 3],
     cull: Cull,
     screen: (i32, i32),
 ) -> Option<(i32, i32)> {
-    let mut poly: Polygon<0> = Polygon::new();
+    let mut poly: Polygon<0, V::Clip> = Polygon::new();
     if !stage.clip(idx, codes, [[]; 3], &mut poly) {
         return None;
     }
     let vp = *stage.viewport();
     // (A polygon with a corner that does not divide hands over no piece.)
     let mut rows: Option<(i32, i32)> = None;
-    fan(&poly, &vp, |[a, b, c]| {
+    fan::<0, V>(&poly, &vp, |[a, b, c]| {
         let p = [(a.x, a.y), (b.x, b.y), (c.x, c.y)];
         if let Ok(bounds) = bounds_unchecked(p, cull, &vp, screen) {
             let (lo, hi) = bounds.rows;
@@ -290,12 +290,19 @@ fn clipped_rows<const K: usize>(
 /// so the result is always the same as [`draw`](crate::draw). Keeps a
 /// post-transform cache on its stack, as `draw` does;
 /// [`draw_binned_cached`] takes the caller's.
-pub fn draw_binned<S, const N: usize, const B: usize, I: Interpolation, D: DepthMode>(
+pub fn draw_binned<
+    S,
+    const N: usize,
+    const B: usize,
+    I: Interpolation,
+    D: DepthMode,
+    V: VertexPath,
+>(
     fb: &mut Framebuffer<'_, S::Color>,
     mesh: &Mesh<'_>,
     mvp: &Mat4,
     shader: &S,
-    opts: &DrawOptions<I, D>,
+    opts: &DrawOptions<I, D, V>,
     bins: &Bins<'_, B>,
 ) -> Stats
 where
@@ -328,19 +335,20 @@ where
 /// let stats = draw_binned_cached(&mut fb, &mut cache, &mesh, &mvp, &Flat(Rgb565::RED), &opts, &bins);
 /// assert!(stats.pixels > 0);
 /// ```
-pub fn draw_binned_cached<S, const N: usize, const B: usize, I, D, const K: usize>(
+pub fn draw_binned_cached<S, const N: usize, const B: usize, I, D, V, const K: usize>(
     fb: &mut Framebuffer<'_, S::Color>,
     cache: &mut VertexCache<K>,
     mesh: &Mesh<'_>,
     mvp: &Mat4,
     shader: &S,
-    opts: &DrawOptions<I, D>,
+    opts: &DrawOptions<I, D, V>,
     bins: &Bins<'_, B>,
 ) -> Stats
 where
     S: Shader<N>,
     I: Interpolation,
     D: DepthMode,
+    V: VertexPath,
 {
     let (y0, rows) = (fb.y0(), fb.rows());
     let aligned = y0 % bins.band_rows == 0 && rows <= bins.band_rows;

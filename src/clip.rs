@@ -11,45 +11,76 @@
 //! triangles that share an edge get bit-identical new vertices on it and stay
 //! watertight after clipping.
 
+use crate::formats::mul_short;
+use crate::target::MAX_SCREEN;
 use heapless::Vec;
 
 /// Distance of the guard-band planes beyond each side of the screen, in pixels.
-pub const GUARD_PX: f32 = 8192.0;
+pub const GUARD_PX: f32 = GUARD as f32;
 
-/// A vertex in clip space with its varyings.
+/// [`GUARD_PX`] as an integer, for the integer vertex path's planes.
+pub const GUARD: i32 = 8192;
+
+/// A vertex in clip space with its varyings; `P` is its position `(x, y,
+/// z, h)`: `[f32; 4]` on the float vertex path, `[i32; 4]` (in a scale
+/// of the draw's choosing) on the integer one.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ClipVertex<const N: usize> {
+pub struct ClipVertex<const N: usize, P = [f32; 4]> {
     /// `(x, y, z, h)`.
-    pub pos: [f32; 4],
+    pub pos: P,
     /// The shader's varyings at this vertex.
     pub var: [i32; N],
 }
 
 /// A clipped polygon: a triangle cut by up to six planes has at most nine corners.
-pub type Polygon<const N: usize> = Vec<ClipVertex<N>, 9>;
+pub type Polygon<const N: usize, P = [f32; 4]> = Vec<ClipVertex<N, P>, 9>;
 
 /// The six planes as `(a, b, c, d)` with inside `a x + b y + c z + d h >= 0`.
 #[derive(Debug, Clone, Copy)]
-pub struct Planes([[f32; 4]; 6]);
+pub struct Planes {
+    f: [[f32; 4]; 6],
+    /// Per axis, `(s, g)` with the guard planes `g h +- s x >= 0`: the
+    /// screen's size and that size plus both guard bands, in pixels.
+    i: [(u16, u16); 2],
+}
 
 impl Planes {
     /// The near, far and guard-band planes of a `width x height` screen.
     pub const fn new(width: usize, height: usize) -> Planes {
-        let gx = 1.0 + 2.0 * GUARD_PX / (if width > 1 { width } else { 1 }) as f32;
-        let gy = 1.0 + 2.0 * GUARD_PX / (if height > 1 { height } else { 1 }) as f32;
-        Planes([
-            [0.0, 0.0, 1.0, 1.0],
-            [0.0, 0.0, -1.0, 1.0],
-            [1.0, 0.0, 0.0, gx],
-            [-1.0, 0.0, 0.0, gx],
-            [0.0, 1.0, 0.0, gy],
-            [0.0, -1.0, 0.0, gy],
-        ])
+        let w = if width > 1 { width } else { 1 };
+        let h = if height > 1 { height } else { 1 };
+        let gx = 1.0 + 2.0 * GUARD_PX / w as f32;
+        let gy = 1.0 + 2.0 * GUARD_PX / h as f32;
+        // Screens are at most MAX_SCREEN (4096) wide, so the sizes saturate
+        // there and both factors of the integer planes fit 16 bits.
+        let (w, h) = (
+            if w > MAX_SCREEN {
+                MAX_SCREEN as u16
+            } else {
+                w as u16
+            },
+            if h > MAX_SCREEN {
+                MAX_SCREEN as u16
+            } else {
+                h as u16
+            },
+        );
+        Planes {
+            f: [
+                [0.0, 0.0, 1.0, 1.0],
+                [0.0, 0.0, -1.0, 1.0],
+                [1.0, 0.0, 0.0, gx],
+                [-1.0, 0.0, 0.0, gx],
+                [0.0, 1.0, 0.0, gy],
+                [0.0, -1.0, 0.0, gy],
+            ],
+            i: [(w, w + 2 * GUARD as u16), (h, h + 2 * GUARD as u16)],
+        }
     }
 
     #[inline]
     fn dist(&self, plane: usize, p: &[f32; 4]) -> f32 {
-        let k = &self.0[plane];
+        let k = &self.f[plane];
         k[0] * p[0] + k[1] * p[1] + k[2] * p[2] + k[3] * p[3]
     }
 
@@ -66,7 +97,7 @@ impl Planes {
         // `>= 0` does not see. Two products and six sums instead of 24 and
         // 18 (each a library call on cores without FPU).
         let [x, y, z, h] = *p;
-        let (gx, gy) = (self.0[2][3] * h, self.0[4][3] * h);
+        let (gx, gy) = (self.f[2][3] * h, self.f[4][3] * h);
         let d = [z + h, h - z, x + gx, gx - x, y + gy, gy - y];
         let mut code = 0;
         for (i, d) in d.iter().enumerate() {
@@ -75,6 +106,97 @@ impl Planes {
             }
         }
         code
+    }
+
+    /// Distances of an integer position from the six planes, exact (in its
+    /// scale times the screen's size in pixels for the guard planes).
+    #[inline]
+    fn dists_int(&self, p: &[i32; 4]) -> [i64; 6] {
+        let [x, y, z, h] = *p;
+        let (gx, sx) = (mul_short(h, self.i[0].1), mul_short(x, self.i[0].0));
+        let (gy, sy) = (mul_short(h, self.i[1].1), mul_short(y, self.i[1].0));
+        let (h, z) = (i64::from(h), i64::from(z));
+        [z + h, h - z, gx + sx, gx - sx, gy + sy, gy - sy]
+    }
+
+    /// [`outcode`](Self::outcode) of an integer position: bit `i` set when
+    /// `p` is outside plane `i`, from the same distances the clipper cuts at.
+    #[inline]
+    pub fn outcode_int(&self, p: &[i32; 4]) -> u8 {
+        let mut code = 0;
+        for (i, d) in self.dists_int(p).iter().enumerate() {
+            if *d < 0 {
+                code |= 1 << i;
+            }
+        }
+        code
+    }
+}
+
+/// A clip-space position the clipper can cut: distances from the planes,
+/// and the point where an edge crosses one.
+pub trait ClipPos: Copy + PartialEq + core::fmt::Debug {
+    /// A signed distance from a plane (inside when not negative).
+    type Dist: Copy;
+    /// Distance of `self` from plane `plane` of `planes`.
+    fn dist(&self, planes: &Planes, plane: usize) -> Self::Dist;
+    /// True on the inside of the plane.
+    fn inside(d: Self::Dist) -> bool;
+    /// The point of edge `self -> outside` on the plane, from the inside end
+    /// `self`, and its parameter along the edge in 2.30 (in `[0, 2^30]`),
+    /// with which the varyings are interpolated.
+    fn cut(&self, d_in: Self::Dist, outside: &Self, d_out: Self::Dist) -> (Self, i64);
+}
+
+impl ClipPos for [f32; 4] {
+    type Dist = f32;
+    #[inline]
+    fn dist(&self, planes: &Planes, plane: usize) -> f32 {
+        planes.dist(plane, self)
+    }
+    #[inline]
+    fn inside(d: f32) -> bool {
+        d >= 0.0
+    }
+    fn cut(&self, d_in: f32, outside: &Self, d_out: f32) -> (Self, i64) {
+        let t = d_in / (d_in - d_out);
+        let t = if t.is_finite() {
+            t.clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let mut pos = [0.0f32; 4];
+        for (k, p) in pos.iter_mut().enumerate() {
+            *p = self[k] + t * (outside[k] - self[k]);
+        }
+        (pos, (t * (1u32 << 30) as f32) as i64)
+    }
+}
+
+impl ClipPos for [i32; 4] {
+    type Dist = i64;
+    #[inline]
+    fn dist(&self, planes: &Planes, plane: usize) -> i64 {
+        planes.dists_int(self).get(plane).copied().unwrap_or(0)
+    }
+    #[inline]
+    fn inside(d: i64) -> bool {
+        d >= 0
+    }
+    fn cut(&self, d_in: i64, outside: &Self, d_out: i64) -> (Self, i64) {
+        // t = d_in / (d_in - d_out) in 2.30, both distances first brought
+        // under 2^32 by one shift (d_in >= 0 > d_out, |d| < 2^47).
+        let den = d_in.saturating_sub(d_out).max(1) as u64;
+        let num = d_in.max(0) as u64;
+        let s = 32u32.saturating_sub(den.leading_zeros());
+        let (num, den) = (num >> s, (den >> s).max(1));
+        let t = ((num.min(den) << 30) / den) as i64;
+        let mut pos = [0i32; 4];
+        for (k, p) in pos.iter_mut().enumerate() {
+            let d = i64::from(outside[k]) - i64::from(self[k]);
+            *p = (i64::from(self[k]) + ((d * t) >> 30)) as i32;
+        }
+        (pos, t)
     }
 }
 
@@ -123,10 +245,10 @@ pub fn clip_coded<const N: usize>(
 /// outside any plane (nothing to clip). Out of line: its polygon buffer
 /// lives on the stack only while it runs.
 #[inline(never)]
-pub(crate) fn clip_into<const N: usize>(
+pub(crate) fn clip_into<const N: usize, P: ClipPos>(
     planes: &Planes,
     codes: [u8; 3],
-    out: &mut Polygon<N>,
+    out: &mut Polygon<N, P>,
 ) -> bool {
     let any = codes[0] | codes[1] | codes[2];
     if any == 0 || codes.contains(&NOT_FINITE) || codes[0] & codes[1] & codes[2] != 0 {
@@ -146,53 +268,41 @@ pub(crate) fn clip_into<const N: usize>(
 }
 
 /// One Sutherland-Hodgman pass, from `poly` into `out`.
-fn clip_polygon_into<const N: usize>(
+fn clip_polygon_into<const N: usize, P: ClipPos>(
     planes: &Planes,
     plane: usize,
-    poly: &Polygon<N>,
-    out: &mut Polygon<N>,
+    poly: &Polygon<N, P>,
+    out: &mut Polygon<N, P>,
 ) {
     out.clear();
     let n = poly.len();
     for i in 0..n {
         let a = &poly[i];
         let b = &poly[(i + 1) % n];
-        let da = planes.dist(plane, &a.pos);
-        let db = planes.dist(plane, &b.pos);
-        let (ain, bin) = (da >= 0.0, db >= 0.0);
+        let da = a.pos.dist(planes, plane);
+        let db = b.pos.dist(planes, plane);
+        let (ain, bin) = (P::inside(da), P::inside(db));
         if ain {
             let _ = out.push(*a);
         }
         if ain != bin {
-            let v = if ain {
-                intersect(a, da, b, db)
-            } else {
-                intersect(b, db, a, da)
-            };
-            let _ = out.push(v);
+            // One call site, from the inside end.
+            let (i, di, o, dout) = if ain { (a, da, b, db) } else { (b, db, a, da) };
+            let _ = out.push(intersect(i, di, o, dout));
         }
     }
 }
 
 /// The point where edge `inside -> outside` crosses the plane, computed from
 /// the inside end so that both triangles sharing the edge get the same bits.
-fn intersect<const N: usize>(
-    inside: &ClipVertex<N>,
-    d_in: f32,
-    outside: &ClipVertex<N>,
-    d_out: f32,
-) -> ClipVertex<N> {
-    let t = d_in / (d_in - d_out);
-    let t = if t.is_finite() {
-        t.clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let mut pos = [0.0f32; 4];
-    for (k, p) in pos.iter_mut().enumerate() {
-        *p = inside.pos[k] + t * (outside.pos[k] - inside.pos[k]);
-    }
-    let tq = (t * (1u32 << 30) as f32) as i64;
+#[inline(never)]
+fn intersect<const N: usize, P: ClipPos>(
+    inside: &ClipVertex<N, P>,
+    d_in: P::Dist,
+    outside: &ClipVertex<N, P>,
+    d_out: P::Dist,
+) -> ClipVertex<N, P> {
+    let (pos, tq) = inside.pos.cut(d_in, &outside.pos, d_out);
     let mut var = [0i32; N];
     for (k, v) in var.iter_mut().enumerate() {
         let a = i64::from(inside.var[k]);
@@ -261,6 +371,43 @@ mod tests {
         // a itself and the cut point on edge a-b are common, to the bit.
         let common = p1.iter().filter(|c| p2.contains(c)).count();
         assert!(common >= 2, "{p1:?}\n{p2:?}");
+    }
+
+    #[test]
+    fn integer_clipping_shares_cut_points_and_agrees_with_outcodes() {
+        let p = Planes::new(320, 240);
+        let v = |x: i32, y: i32, z: i32, h: i32| ClipVertex::<1, [i32; 4]> {
+            pos: [x, y, z, h],
+            var: [z],
+        };
+        let a = v(1 << 20, 2 << 20, 1 << 22, 1 << 24);
+        let b = v(3 << 20, -(1 << 20), -(5 << 26), 1 << 24);
+        let (c1, c2) = (
+            v(9 << 22, 9 << 22, 0, 1 << 24),
+            v(-(9 << 22), 1 << 21, 0, 1 << 24),
+        );
+        let codes = |t: &[ClipVertex<1, [i32; 4]>; 3]| t.each_ref().map(|v| p.outcode_int(&v.pos));
+        let cut = |t: [ClipVertex<1, [i32; 4]>; 3]| {
+            let mut poly: Polygon<1, [i32; 4]> = t.iter().copied().collect();
+            assert!(clip_into(&p, codes(&t), &mut poly));
+            poly
+        };
+        let (p1, p2) = (cut([a, b, c1]), cut([b, a, c2]));
+        // a itself and the cut point on edge a-b are common, to the bit,
+        // and every corner left is inside the near plane.
+        let common = p1.iter().filter(|c| p2.contains(c)).count();
+        assert!(common >= 2, "{p1:?}\n{p2:?}");
+        assert!(p1.iter().chain(&p2).all(|c| c.pos[2] + c.pos[3] >= -1));
+        // Outcodes are the signs of the clipper's own distances.
+        let mut r = crate::tests::Rng(5);
+        for _ in 0..10_000 {
+            let q = [0; 4].map(|_| (r.next() as i32) >> 2);
+            let code = p.outcode_int(&q);
+            for plane in 0..6 {
+                let out = !<[i32; 4] as ClipPos>::inside(q.dist(&p, plane));
+                assert_eq!(code >> plane & 1 == 1, out, "{q:?} plane {plane}");
+            }
+        }
     }
 
     #[test]

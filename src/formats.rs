@@ -9,6 +9,8 @@
 //! | [`DepthQ`] | `i32`, 16.8 | depth in units of the `u16` buffer, 8 fractional bits |
 //! | [`DepthFine`] | `u32`, 16.16 | a pixel's depth as the spans step it |
 //! | [`PerspWeight`] | `u32`, 0.24 | `1/h` of a corner over the largest `1/h` of its triangle |
+//! | [`PerspKey`] | `u32` | a vertex's `1/h` as its vertex path keeps it (`f32` bits, or `h` in clip units) |
+//! | `IntTransform` | `i32` 2^-a, `i64` | the integer vertex path's matrix, positions in `i32` 2^-s, clip coordinates in `i32` (one scale per draw) |
 //! | [`Step`] | `i64`, 32.32 | a varying's change per pixel along a span |
 //! | [`TexelCoord`] | `I20F12` | a texel-space coordinate `s = u W`, the texture varyings |
 //! | [`FilterWeight`] | `u32`, 0.12 | a bilinear or Hermite weight, `0..=4096` |
@@ -58,6 +60,10 @@ pub const DEPTH_FINE_BITS: u32 = 16;
 
 /// `1/h` of a corner relative to the largest `1/h` of its triangle, 0.24.
 pub type PerspWeight = u32;
+/// What the vertex stage hands set-up about `1/h` at a vertex: on the float
+/// path the bits of the `f32` `1/h`, on the integer path `h` itself in the
+/// draw's clip scale. Set-up turns three of them into [`PerspWeight`]s.
+pub type PerspKey = u32;
 /// Fractional bits of [`PerspWeight`].
 pub const PERSP_BITS: u32 = 24;
 
@@ -264,6 +270,74 @@ pub fn shr_low32_short(x: i64, s: u32) -> i32 {
     ((lo >> s) | ((hi << 1) << (31 - s))) as i32
 }
 
+/// `a * b` for a 16-bit `b`, exact: on ARMv6-M two 16 x 16-bit products
+/// (half of [`mul_ii`]'s), elsewhere the native multiply.
+///
+/// ```
+/// assert_eq!(fixel::formats::mul_short(-123_456_789, 40_000), -123_456_789 * 40_000);
+/// assert_eq!(fixel::formats::mul_short(i32::MIN, u16::MAX), i64::from(i32::MIN) * 65_535);
+/// ```
+#[inline(always)]
+pub fn mul_short(a: i32, b: u16) -> i64 {
+    if cfg!(fixel_mul16) {
+        mul_short_halves(a, b)
+    } else {
+        i64::from(a) * i64::from(b)
+    }
+}
+
+#[inline(always)]
+fn mul_short_halves(a: i32, b: u16) -> i64 {
+    // a = ah 2^16 + al with al unsigned: |ah b| < 2^31, al b < 2^32.
+    let (ah, al, b) = (a >> 16, a as u32 & 0xFFFF, u32::from(b));
+    (i64::from(ah * b as i32) << 16) + i64::from(al * b)
+}
+
+/// `a * b` for `|a| < 2^47` and a 16-bit `b`, exact (see [`mul_short`]).
+///
+/// ```
+/// assert_eq!(fixel::formats::mul_wide_short(-(1 << 46) + 12_345, 65_535), (-(1i64 << 46) + 12_345) * 65_535);
+/// ```
+#[inline(always)]
+pub fn mul_wide_short(a: i64, b: u16) -> i64 {
+    if cfg!(fixel_mul16) {
+        mul_wide_short_halves(a, b)
+    } else {
+        a.wrapping_mul(i64::from(b))
+    }
+}
+
+#[inline(always)]
+fn mul_wide_short_halves(a: i64, b: u16) -> i64 {
+    let (ah, al) = ((a >> 16) as i32, (a as u32 & 0xFFFF) * u32::from(b));
+    (mul_short_halves(ah, b) << 16) + i64::from(al)
+}
+
+/// `x >> s` for `s < 32` (arithmetic): on ARMv6-M from the two 32-bit
+/// halves, unless fixel is built for size.
+///
+/// ```
+/// assert_eq!(fixel::formats::shr_short(-1 << 40, 31), -512);
+/// assert_eq!(fixel::formats::shr_short(0x1234_5678_9abc_def0, 4), 0x0123_4567_89ab_cdef);
+/// assert_eq!(fixel::formats::shr_short(-5, 0), -5);
+/// ```
+#[inline(always)]
+pub fn shr_short(x: i64, s: u32) -> i64 {
+    if cfg!(all(fixel_mul16, not(fixel_small))) {
+        shr_short_halves(x, s)
+    } else {
+        x >> (s & 31)
+    }
+}
+
+#[inline(always)]
+fn shr_short_halves(x: i64, s: u32) -> i64 {
+    let s = s & 31;
+    let hi = ((x >> 32) as i32) >> s;
+    let lo = shr_low32_short(x, s) as u32;
+    (i64::from(hi) << 32) | i64::from(lo)
+}
+
 /// `x.leading_zeros()`: on ARMv6-M (no `CLZ`) a five-step binary search
 /// instead of a library call, unless fixel is built for size.
 ///
@@ -392,6 +466,23 @@ impl Recip {
         }
     }
 
+    /// [`Recip::new`] of a 32-bit `x >= 1` (the same value), in 32-bit
+    /// operations.
+    ///
+    /// ```
+    /// use fixel::formats::Recip;
+    /// assert_eq!(Recip::new32(12_345), Recip::new(12_345));
+    /// ```
+    #[inline]
+    pub fn new32(x: u32) -> Recip {
+        let x = x.max(1);
+        let bits = 32 - clz(x); // 1..=32
+        Recip {
+            mant: recip_norm(x << (32 - bits)),
+            shift: 31 + bits,
+        }
+    }
+
     /// `a / x` for `a < 2^32`, rounded toward zero (within a few units of
     /// the last place when the quotient is large).
     #[inline]
@@ -470,6 +561,49 @@ mod tests {
                 mul_uu_halves(a as u32, b as u32),
                 u64::from(a as u32) * u64::from(b as u32)
             );
+        }
+    }
+
+    #[test]
+    fn short_products_and_shifts_from_halves_are_exact() {
+        let mut r = crate::tests::Rng(0x1234_5678_9abc_def1);
+        let mut cases: std::vec::Vec<(i64, u16)> = std::vec::Vec::new();
+        for a in [0, 1, -1, i32::MAX, i32::MIN, 0xFFFF, -0x1_0000, 0x7FFF_0000] {
+            for b in [0u16, 1, 0x7FFF, 0x8000, u16::MAX] {
+                cases.push((i64::from(a), b));
+            }
+        }
+        for _ in 0..100_000 {
+            cases.push((r.next() as i64 >> (r.next() % 40), r.next() as u16));
+        }
+        for (a, b) in cases {
+            let a32 = a as i32;
+            assert_eq!(mul_short_halves(a32, b), i64::from(a32) * i64::from(b));
+            let a47 = a >> 17; // |a| < 2^47
+            assert_eq!(mul_wide_short_halves(a47, b), a47 * i64::from(b));
+            for s in [0, 1, 7, 16, 29, 31] {
+                assert_eq!(shr_short_halves(a, s), a >> s);
+            }
+        }
+    }
+
+    #[test]
+    fn recip_of_32_bits_equals_the_64_bit_one() {
+        let mut r = crate::tests::Rng(99);
+        for x in [
+            1u32,
+            2,
+            3,
+            255,
+            1 << 16,
+            (1 << 29) + 7,
+            (1 << 30) - 1,
+            u32::MAX,
+        ]
+        .into_iter()
+        .chain((0..100_000).map(|_| (r.next() >> (r.next() % 32)) as u32))
+        {
+            assert_eq!(Recip::new32(x), Recip::new(u64::from(x)), "{x}");
         }
     }
 

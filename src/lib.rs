@@ -49,7 +49,8 @@
 //!
 //! A scene pays only for what it uses: with the interpolation and the depth
 //! test fixed by type ([`mode`], e.g. `DrawOptions { interp: mode::Span16,
-//! cull: Cull::Back, depth: mode::DepthTest }`) only that path is compiled,
+//! cull: Cull::Back, depth: mode::DepthTest, vertices: mode::IntVertices }`)
+//! only that path is compiled,
 //! and [`draw_cached`] keeps the post-transform cache in storage the caller
 //! owns: a textured scene links 14-16 KB of fixel code and draws in about 1.5 KB
 //! of stack on a Cortex-M (the README's "Flash and RAM budgets").

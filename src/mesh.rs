@@ -24,6 +24,9 @@ pub struct Mesh<'a> {
     uvs: Option<&'a [[f32; 2]]>,
     colors: Option<&'a [[u8; 3]]>,
     triangles: &'a [[u16; 3]],
+    /// The largest biased f32 exponent of any coordinate (the integer
+    /// vertex path scales positions by it).
+    pos_exp: u8,
 }
 
 impl<'a> Mesh<'a> {
@@ -42,6 +45,11 @@ impl<'a> Mesh<'a> {
                 vertex,
             });
         }
+        // Finite coordinates: the exponent field is at most 254.
+        let pos_exp = positions
+            .iter()
+            .flatten()
+            .fold(0u32, |m, c| m.max((c.to_bits() >> 23) & 0xFF)) as u8;
         for (triangle, t) in triangles.iter().enumerate() {
             for &index in t {
                 if usize::from(index) >= positions.len() {
@@ -58,6 +66,7 @@ impl<'a> Mesh<'a> {
             uvs: None,
             colors: None,
             triangles,
+            pos_exp,
         })
     }
 
@@ -95,6 +104,12 @@ impl<'a> Mesh<'a> {
     /// The vertex table.
     pub fn positions(&self) -> &'a [[f32; 3]] {
         self.positions
+    }
+
+    /// The largest biased exponent of the coordinates' f32 bits: every
+    /// coordinate's magnitude is under `2^(exp - 126)`.
+    pub(crate) fn position_exponent(&self) -> u32 {
+        u32::from(self.pos_exp)
     }
 
     /// The uv table, if any.

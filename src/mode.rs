@@ -1,5 +1,6 @@
 //! What a draw call decides once for all its triangles, at run time or by
-//! type: the interpolation mode and the depth test.
+//! type: the interpolation mode, the depth test and the vertex stage's
+//! arithmetic.
 //!
 //! [`Interp`] and [`AnyDepth`] decide at run time, so a program that draws
 //! with them links every interpolation path and both depth paths. The
@@ -10,17 +11,20 @@
 //! (see the README's budgets). The bits drawn are the same either way.
 //!
 //! ```
-//! use fixel::mode::{DepthTest, Span16};
+//! use fixel::mode::{DepthTest, FloatVertices, Span16};
 //! use fixel::{Cull, DrawOptions, Interp};
 //!
 //! // Chosen at run time (the default), and fixed by type:
 //! let any = DrawOptions::new(Interp::Span16, Cull::Back);
-//! let fixed = DrawOptions { interp: Span16, cull: Cull::Back, depth: DepthTest };
+//! let fixed = DrawOptions { interp: Span16, cull: Cull::Back, depth: DepthTest, vertices: FloatVertices };
 //! assert_eq!(fixel::mode::Interpolation::get(any.interp), Interp::Span16);
 //! assert_eq!(fixel::mode::Interpolation::get(fixed.interp), Interp::Span16);
 //! ```
 
-use crate::Interp;
+use crate::clip::{ClipPos, Planes};
+use crate::formats::{PerspKey, PerspWeight};
+use crate::vertex::{self, IntTransform, Viewport, WinVertex};
+use crate::{Interp, Mat4, Mesh};
 
 /// How attributes are interpolated: [`Interp`] (chosen at run time) or one
 /// of the marker types of this module (fixed by type).
@@ -116,4 +120,102 @@ impl DepthMode for DepthTest {
 }
 impl DepthMode for NoDepth {
     const FIXED: Option<bool> = Some(false);
+}
+
+/// The arithmetic of the vertex stage: [`FloatVertices`] (f32, the
+/// default) or [`IntVertices`] (integers only, for cores without FPU).
+///
+/// Both are exact functions of their inputs, so each draws the same bits
+/// on every target; they round differently, so their frames differ from
+/// each other in a few edge pixels. [`IntVertices`] is documented with its
+/// bound against exact arithmetic in `docs/accuracy.md`.
+///
+/// ```
+/// use fixel::mode::{FloatVertices, IntVertices, Span16, VertexPath};
+/// use fixel::{Cull, DrawOptions};
+/// let opts = DrawOptions { interp: Span16, cull: Cull::Back, depth: fixel::mode::AnyDepth, vertices: IntVertices };
+/// assert!(IntVertices::INTEGER && !FloatVertices::INTEGER);
+/// # let _ = opts;
+/// ```
+pub trait VertexPath: Copy + Default {
+    /// True for the path without floating-point arithmetic per vertex.
+    const INTEGER: bool;
+    #[doc(hidden)]
+    type Clip: ClipPos;
+    #[doc(hidden)]
+    type Transform: Copy;
+    #[doc(hidden)]
+    fn transform(mvp: &Mat4, mesh: &Mesh<'_>) -> Self::Transform;
+    #[doc(hidden)]
+    fn clip_pos(mvp: &Mat4, xf: &Self::Transform, p: [f32; 3]) -> Self::Clip;
+    #[doc(hidden)]
+    fn outcode(planes: &Planes, p: &Self::Clip) -> u8;
+    #[doc(hidden)]
+    fn window(p: &Self::Clip, vp: &Viewport) -> Option<WinVertex<0>>;
+    #[doc(hidden)]
+    fn weights(keys: [PerspKey; 3]) -> [PerspWeight; 3];
+}
+
+/// The vertex stage in `f32`: the transform, the clip tests and the divide
+/// through the FPU where there is one (soft-float calls where there is
+/// not), then snapped to fixed point. The default.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct FloatVertices;
+
+/// The vertex stage in integers: positions and the matrix converted once
+/// per draw to fixed point with shared exponents (on the bits, no float
+/// operation), 32 x 32 -> 64-bit products, clipping in integers and one
+/// exact integer reciprocal per vertex. For cores without FPU (Cortex-M0+,
+/// RP2040), where it is several times faster than [`FloatVertices`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct IntVertices;
+
+impl VertexPath for FloatVertices {
+    const INTEGER: bool = false;
+    type Clip = [f32; 4];
+    type Transform = ();
+    #[inline(always)]
+    fn transform(_: &Mat4, _: &Mesh<'_>) {}
+    #[inline(always)]
+    fn clip_pos(mvp: &Mat4, _: &(), p: [f32; 3]) -> [f32; 4] {
+        mvp.transform(p)
+    }
+    #[inline(always)]
+    fn outcode(planes: &Planes, p: &[f32; 4]) -> u8 {
+        planes.outcode(p)
+    }
+    #[inline(always)]
+    fn window(p: &[f32; 4], vp: &Viewport) -> Option<WinVertex<0>> {
+        vertex::window(p, vp)
+    }
+    #[inline(always)]
+    fn weights(keys: [PerspKey; 3]) -> [PerspWeight; 3] {
+        vertex::float_weights(keys)
+    }
+}
+
+impl VertexPath for IntVertices {
+    const INTEGER: bool = true;
+    type Clip = [i32; 4];
+    type Transform = IntTransform;
+    #[inline(always)]
+    fn transform(mvp: &Mat4, mesh: &Mesh<'_>) -> IntTransform {
+        IntTransform::new(mvp, mesh)
+    }
+    #[inline(always)]
+    fn clip_pos(_: &Mat4, xf: &IntTransform, p: [f32; 3]) -> [i32; 4] {
+        xf.apply(p)
+    }
+    #[inline(always)]
+    fn outcode(planes: &Planes, p: &[i32; 4]) -> u8 {
+        planes.outcode_int(p)
+    }
+    #[inline(always)]
+    fn window(p: &[i32; 4], vp: &Viewport) -> Option<WinVertex<0>> {
+        vertex::window_int(p, vp)
+    }
+    #[inline(always)]
+    fn weights(keys: [PerspKey; 3]) -> [PerspWeight; 3] {
+        vertex::int_weights(keys)
+    }
 }

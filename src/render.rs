@@ -2,9 +2,10 @@
 //! the stages in order — vertex, clip, set-up, span, shade, target.
 
 use crate::clip::Polygon;
+use crate::formats::PerspWeight;
 use crate::mesh::MeshTriangle;
-use crate::mode::{AnyDepth, DepthMode, Interpolation};
-use crate::setup::{Bounds, Cull, Skip, bounds_unchecked, setup_unchecked};
+use crate::mode::{AnyDepth, DepthMode, FloatVertices, Interpolation, VertexPath};
+use crate::setup::{Bounds, Cull, Skip, bounds_unchecked, setup_unchecked, weights};
 use crate::span::{Interp, raster};
 use crate::vertex::{CACHE, Corners, VertexCache, VertexStage, Viewport, WinVertex, fan};
 use crate::{Framebuffer, Mat4, Mesh, Shader};
@@ -12,23 +13,28 @@ use crate::{Framebuffer, Mat4, Mesh, Shader};
 /// Options of a draw call, fixed for all its triangles. `I` and `D` choose
 /// the interpolation and the depth test at run time ([`Interp`],
 /// [`AnyDepth`], the default) or by type ([`crate::mode`]'s markers, so that
-/// only the chosen path is linked).
+/// only the chosen path is linked); `V` the vertex stage's arithmetic
+/// ([`FloatVertices`], the default, or [`IntVertices`](crate::mode::IntVertices)
+/// for cores without FPU).
 ///
 /// ```
-/// use fixel::mode::{DepthTest, Span16};
+/// use fixel::mode::{DepthTest, IntVertices, Span16};
 /// use fixel::{Cull, DrawOptions, Interp};
 /// let runtime = DrawOptions::new(Interp::Span16, Cull::Back);
-/// let fixed = DrawOptions { interp: Span16, cull: Cull::Back, depth: DepthTest };
+/// let fixed = DrawOptions { interp: Span16, cull: Cull::Back, depth: DepthTest, vertices: IntVertices };
 /// assert_eq!(runtime.cull, fixed.cull);
+/// assert_eq!(runtime.with_vertices(IntVertices).vertices, IntVertices);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct DrawOptions<I = Interp, D = AnyDepth> {
+pub struct DrawOptions<I = Interp, D = AnyDepth, V = FloatVertices> {
     /// How attributes are interpolated.
     pub interp: I,
     /// Which faces to skip.
     pub cull: Cull,
     /// Whether depth is tested and written.
     pub depth: D,
+    /// The vertex stage's arithmetic.
+    pub vertices: V,
 }
 
 /// Per-pixel perspective, no culling, depth whenever there is a buffer.
@@ -46,6 +52,26 @@ impl DrawOptions {
             interp,
             cull,
             depth: AnyDepth,
+            vertices: FloatVertices,
+        }
+    }
+}
+
+impl<I, D, V> DrawOptions<I, D, V> {
+    /// The same options with the vertex stage's arithmetic `vertices`.
+    ///
+    /// ```
+    /// use fixel::mode::IntVertices;
+    /// use fixel::{Cull, DrawOptions, Interp};
+    /// let opts = DrawOptions::new(Interp::Span16, Cull::Back).with_vertices(IntVertices);
+    /// assert_eq!(opts.interp, Interp::Span16);
+    /// ```
+    pub fn with_vertices<W: VertexPath>(self, vertices: W) -> DrawOptions<I, D, W> {
+        DrawOptions {
+            interp: self.interp,
+            cull: self.cull,
+            depth: self.depth,
+            vertices,
         }
     }
 }
@@ -96,7 +122,7 @@ impl core::ops::AddAssign for Stats {
 /// Draws `mesh` transformed by `mvp` (projection * view * model) with
 /// `shader` into `fb`. Cannot fail: input that cannot be drawn is skipped
 /// and counted in the returned [`Stats`]. Keeps a post-transform cache of
-/// [`CACHE`] entries on its stack (2,480 bytes); [`draw_cached`] takes one
+/// [`CACHE`] entries on its stack (2,488 bytes); [`draw_cached`] takes one
 /// the caller owns instead.
 ///
 /// ```
@@ -114,12 +140,12 @@ impl core::ops::AddAssign for Stats {
 /// assert!(stats.pixels > 100);
 /// assert_eq!(fb.pixel(16, 16), Some(Rgb565::RED));
 /// ```
-pub fn draw<S, const N: usize, I: Interpolation, D: DepthMode>(
+pub fn draw<S, const N: usize, I: Interpolation, D: DepthMode, V: VertexPath>(
     fb: &mut Framebuffer<'_, S::Color>,
     mesh: &Mesh<'_>,
     mvp: &Mat4,
     shader: &S,
-    opts: &DrawOptions<I, D>,
+    opts: &DrawOptions<I, D, V>,
 ) -> Stats
 where
     S: Shader<N>,
@@ -135,7 +161,7 @@ where
 ///
 /// ```
 /// use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
-/// use fixel::mode::{DepthTest, Span16};
+/// use fixel::mode::{DepthTest, FloatVertices, Span16};
 /// use fixel::VertexCache;
 /// use fixel::{Camera, Cull, DrawOptions, Flat, Framebuffer, MeshBuf, draw_cached};
 ///
@@ -149,17 +175,24 @@ where
 /// fb.clear(Rgb565::BLACK);
 /// let mut cache = VertexCache::<32>::new();
 /// // Depth on and 16-pixel spans, fixed by type: no other path is linked.
-/// let opts = DrawOptions { interp: Span16, cull: Cull::Back, depth: DepthTest };
+/// let opts = DrawOptions { interp: Span16, cull: Cull::Back, depth: DepthTest, vertices: FloatVertices };
 /// let stats = draw_cached(&mut fb, &mut cache, &cube.mesh().unwrap(), &mvp, &Flat(Rgb565::RED), &opts);
 /// assert!(stats.pixels > 500);
 /// ```
-pub fn draw_cached<S, const N: usize, I: Interpolation, D: DepthMode, const K: usize>(
+pub fn draw_cached<
+    S,
+    const N: usize,
+    I: Interpolation,
+    D: DepthMode,
+    V: VertexPath,
+    const K: usize,
+>(
     fb: &mut Framebuffer<'_, S::Color>,
     cache: &mut VertexCache<K>,
     mesh: &Mesh<'_>,
     mvp: &Mat4,
     shader: &S,
-    opts: &DrawOptions<I, D>,
+    opts: &DrawOptions<I, D, V>,
 ) -> Stats
 where
     S: Shader<N>,
@@ -170,35 +203,39 @@ where
 /// Draws the listed triangles of `mesh`, in order. Out of line, so that
 /// a caller's code holds a call, not the pipeline's entry.
 #[inline(never)]
-pub(crate) fn draw_triangles<S, const N: usize, I, D, const K: usize>(
+pub(crate) fn draw_triangles<S, const N: usize, I, D, V, const K: usize>(
     fb: &mut Framebuffer<'_, S::Color>,
     cache: &mut VertexCache<K>,
     mesh: &Mesh<'_>,
     mvp: &Mat4,
     shader: &S,
-    opts: &DrawOptions<I, D>,
+    opts: &DrawOptions<I, D, V>,
     triangles: impl Iterator<Item = usize>,
 ) -> Stats
 where
     S: Shader<N>,
     I: Interpolation,
     D: DepthMode,
+    V: VertexPath,
 {
     let opts = DrawOptions {
         interp: opts.interp,
         cull: opts.cull,
         depth: (),
+        vertices: opts.vertices,
     };
     match D::FIXED {
         Some(true) if !fb.has_depth() => Stats::default(),
-        Some(true) => draw_mesh::<S, N, I, true, K>(fb, cache, mesh, mvp, shader, &opts, triangles),
+        Some(true) => {
+            draw_mesh::<S, N, I, V, true, K>(fb, cache, mesh, mvp, shader, &opts, triangles)
+        }
         Some(false) => {
-            draw_mesh::<S, N, I, false, K>(fb, cache, mesh, mvp, shader, &opts, triangles)
+            draw_mesh::<S, N, I, V, false, K>(fb, cache, mesh, mvp, shader, &opts, triangles)
         }
         None if fb.has_depth() => {
-            draw_mesh::<S, N, I, true, K>(fb, cache, mesh, mvp, shader, &opts, triangles)
+            draw_mesh::<S, N, I, V, true, K>(fb, cache, mesh, mvp, shader, &opts, triangles)
         }
-        None => draw_mesh::<S, N, I, false, K>(fb, cache, mesh, mvp, shader, &opts, triangles),
+        None => draw_mesh::<S, N, I, V, false, K>(fb, cache, mesh, mvp, shader, &opts, triangles),
     }
 }
 
@@ -212,16 +249,21 @@ fn band_of<C: embedded_graphics_core::pixelcolor::PixelColor>(
 /// The per-triangle loop. Out of line: its code is shared by every caller
 /// of one shader and mode, and its frame stays small.
 #[inline(never)]
-fn draw_mesh<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool, const K: usize>(
+fn draw_mesh<S, const N: usize, I, V, const DEPTH: bool, const K: usize>(
     fb: &mut Framebuffer<'_, S::Color>,
     cache: &mut VertexCache<K>,
     mesh: &Mesh<'_>,
     mvp: &Mat4,
     shader: &S,
-    opts: &DrawOptions<I, ()>,
+    opts: &DrawOptions<I, (), V>,
     triangles: impl Iterator<Item = usize>,
-) -> Stats {
-    let mut stage = VertexStage::new(mesh, mvp, fb.width(), fb.screen_height(), cache);
+) -> Stats
+where
+    S: Shader<N>,
+    I: Interpolation,
+    V: VertexPath,
+{
+    let mut stage = VertexStage::<K, V>::new(mesh, mvp, fb.width(), fb.screen_height(), cache);
     let vp = *stage.viewport();
     let band = band_of(fb);
     let mut stats = Stats::default();
@@ -234,7 +276,7 @@ fn draw_mesh<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool, 
                 continue;
             }
             Corners::Clip(codes) => {
-                clipped::<S, N, I, DEPTH, K>(fb, &stage, &t, codes, shader, opts, &mut stats);
+                clipped::<S, N, I, V, DEPTH, K>(fb, &stage, &t, codes, shader, opts, &mut stats);
                 continue;
             }
             Corners::Window(w) => w,
@@ -250,7 +292,7 @@ fn draw_mesh<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool, 
             };
         let var = varyings(shader, &t);
         let (a, b, c) = (a.with(var[0]), b.with(var[1]), c.with(var[2]));
-        piece::<S, N, I, DEPTH>(fb, [&a, &b, &c], bounds, shader, opts, &mut stats);
+        piece::<S, N, I, V, DEPTH>(fb, [&a, &b, &c], bounds, shader, opts.interp, &mut stats);
     }
     stats
 }
@@ -271,13 +313,20 @@ fn varyings<S: Shader<N>, const N: usize>(shader: &S, t: &MeshTriangle<'_>) -> [
 /// (and its buffers off the main loop's stack frame): few triangles need it.
 #[cold]
 #[inline(never)]
-fn clipped<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool, const K: usize>(
+fn clipped<
+    S: Shader<N>,
+    const N: usize,
+    I: Interpolation,
+    V: VertexPath,
+    const DEPTH: bool,
+    const K: usize,
+>(
     fb: &mut Framebuffer<'_, S::Color>,
-    stage: &VertexStage<'_, '_, K>,
+    stage: &VertexStage<'_, '_, K, V>,
     t: &MeshTriangle<'_>,
     codes: [u8; 3],
     shader: &S,
-    opts: &DrawOptions<I, ()>,
+    opts: &DrawOptions<I, (), V>,
     stats: &mut Stats,
 ) {
     let mut poly = Polygon::new();
@@ -285,25 +334,27 @@ fn clipped<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool, co
         stats.clipped_away += 1;
         return;
     }
-    fan_pieces::<S, N, I, DEPTH>(fb, &poly, stage.viewport(), shader, opts, stats);
+    fan_pieces::<S, N, I, V, DEPTH>(fb, &poly, stage.viewport(), shader, opts, stats);
 }
 
 /// Draws a clipped polygon as a fan ([`fan`]), each piece whose bounds
 /// pass set up and rasterized.
 #[inline(never)]
-fn fan_pieces<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool>(
+fn fan_pieces<S: Shader<N>, const N: usize, I: Interpolation, V: VertexPath, const DEPTH: bool>(
     fb: &mut Framebuffer<'_, S::Color>,
-    poly: &Polygon<N>,
+    poly: &Polygon<N, V::Clip>,
     vp: &Viewport,
     shader: &S,
-    opts: &DrawOptions<I, ()>,
+    opts: &DrawOptions<I, (), V>,
     stats: &mut Stats,
 ) {
     let band = band_of(fb);
-    let divided = fan(poly, vp, |[a, b, c]| {
+    let divided = fan::<N, V>(poly, vp, |[a, b, c]| {
         let p = [(a.x, a.y), (b.x, b.y), (c.x, c.y)];
         match bounds_unchecked(p, opts.cull, vp, band) {
-            Ok(bounds) => piece::<S, N, I, DEPTH>(fb, [a, b, c], bounds, shader, opts, stats),
+            Ok(bounds) => {
+                piece::<S, N, I, V, DEPTH>(fb, [a, b, c], bounds, shader, opts.interp, stats)
+            }
             Err(skip) => stats.count(skip),
         }
     });
@@ -314,16 +365,31 @@ fn fan_pieces<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool>
 
 /// Sets up and rasterizes one triangle (or one piece of a clipped one)
 /// whose bounds passed.
-fn piece<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool>(
+/// The weights of the corners are the vertex path's (one call); the rest,
+/// set-up and spans, is one copy for both paths.
+#[inline(always)]
+fn piece<S: Shader<N>, const N: usize, I: Interpolation, V: VertexPath, const DEPTH: bool>(
     fb: &mut Framebuffer<'_, S::Color>,
     v: [&WinVertex<N>; 3],
     bounds: Bounds,
     shader: &S,
-    opts: &DrawOptions<I, ()>,
+    interp: I,
     stats: &mut Stats,
 ) {
-    let interp = opts.interp;
-    let tri = setup_unchecked(v, bounds, interp.get() != Interp::Affine);
+    let w = weights::<N, V>(v, interp.get() != Interp::Affine);
+    set_up_and_draw::<S, N, I, DEPTH>(fb, v, w, bounds, shader, interp, stats);
+}
+
+fn set_up_and_draw<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool>(
+    fb: &mut Framebuffer<'_, S::Color>,
+    v: [&WinVertex<N>; 3],
+    w: [PerspWeight; 3],
+    bounds: Bounds,
+    shader: &S,
+    interp: I,
+    stats: &mut Stats,
+) {
+    let tri = setup_unchecked(v, bounds, w);
     stats.rasterized += 1;
     // One piece covers at most 4096 x 4096 pixels: its u32 count is exact.
     let covered = raster::<S, N, DEPTH, I>(fb, &tri, shader, interp);

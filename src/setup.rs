@@ -20,6 +20,7 @@ use crate::formats::{
     PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz, clz64, mul_ii, mul_iu, mul_wrapping,
     recip_norm, shr_low32, shr_low32_short,
 };
+use crate::mode::{FloatVertices, VertexPath};
 use crate::vertex::{Viewport, WinVertex};
 
 /// Largest window coordinate (in [`Subpixel`](crate::formats::Subpixel) units, 2^14 px) the
@@ -339,15 +340,35 @@ pub fn setup<const N: usize>(
         return Err(Skip::Offscreen);
     }
     let b = bounds_unchecked([v[0], v[1], v[2]].map(|c| (c.x, c.y)), cull, vp, band)?;
-    Ok(setup_unchecked(v, b, perspective))
+    Ok(setup_unchecked(
+        v,
+        b,
+        weights::<N, FloatVertices>(v, perspective),
+    ))
+}
+
+/// The perspective weights of corners `v` made by the vertex path `V`:
+/// each corner's `1/h` over the largest, or all one when not
+/// `perspective` (screen-space interpolation).
+#[inline(always)]
+pub(crate) fn weights<const N: usize, V: VertexPath>(
+    v: [&WinVertex<N>; 3],
+    perspective: bool,
+) -> [PerspWeight; 3] {
+    if perspective {
+        V::weights(v.map(|c| c.persp))
+    } else {
+        [1 << PERSP_BITS; 3]
+    }
 }
 
 /// [`setup`] for vertices the vertex stage made (within the ranges it
-/// checks), whose [`bounds`] the caller has found.
+/// checks), whose [`bounds`] the caller has found, with their perspective
+/// weights `w` ([`weights`]).
 pub(crate) fn setup_unchecked<const N: usize>(
     v: [&WinVertex<N>; 3],
     b: Bounds,
-    perspective: bool,
+    mut w: [PerspWeight; 3],
 ) -> Triangle<N> {
     let Bounds {
         area2,
@@ -358,6 +379,7 @@ pub(crate) fn setup_unchecked<const N: usize>(
     let [v0, mut v1, mut v2] = v;
     if swap {
         core::mem::swap(&mut v1, &mut v2);
+        w.swap(1, 2);
     }
     let edges = [
         Edge::new(v1.x, v1.y, v2.x, v2.y),
@@ -398,16 +420,8 @@ pub(crate) fn setup_unchecked<const N: usize>(
     let (f1, f2) = (b1, b2);
     let (b1, b2, d) = (b1.scaled(up), b2.scaled(up), d << up);
     let d_small = (d >> (32 + extra)) as i32; // in [2^28, 2^29)
-    let inv_area = Recip::new(d_small as u64);
+    let inv_area = Recip::new32(d_small as u32);
     let b_range = (-(d_small / 2), 3 * (d_small / 2) - 1);
-    // Perspective weights 1/h relative to the largest (the nearest corner).
-    let full = (1u32 << PERSP_BITS) as f32;
-    let w: [PerspWeight; 3] = if perspective {
-        let m = v0.inv_h.max(v1.inv_h).max(v2.inv_h);
-        [v0, v1, v2].map(|c| ((c.inv_h / m) * full + 0.5).clamp(1.0, full) as u32)
-    } else {
-        [1 << PERSP_BITS; 3]
-    };
     let mut dvar = [[0i32; N]; 2];
     let mut vbits = [0u32; N];
     let (mut lo, mut hi) = (v0.var, v0.var);
@@ -455,6 +469,7 @@ pub(crate) fn setup_unchecked<const N: usize>(
 /// `rs` folding in `D`'s scaling. Large only on slivers (whose rows are a
 /// pixel or two), where it saturates. `wide` forces the 128-bit path (the
 /// tests check that both give the same value).
+#[inline(always)]
 pub(crate) fn depth_step(f: [&BaryFn; 2], dz: [i32; 2], mant: u32, rs: i32, wide: bool) -> i32 {
     let zk = DEPTH_FINE_BITS - DEPTH_FRAC_BITS;
     // The common case in 64 bits, with the same values: a_k = e_k 2^16 (e_k

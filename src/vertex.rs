@@ -5,8 +5,13 @@
 
 use crate::clip::{ClipVertex, Planes, Polygon, clip_into};
 use crate::fmath;
-use crate::formats::{ATTR_ONE, AttrCoord, DEPTH_FRAC_BITS, DepthQ, SUBPIXEL_ONE, Subpixel};
+use crate::formats::{
+    ATTR_ONE, AttrCoord, DEPTH_FRAC_BITS, DepthQ, PERSP_BITS, PerspKey, PerspWeight, Recip,
+    SUBPIXEL_ONE, Subpixel, mul_ii, mul_iu, mul_uu, mul_wide_short, mul_wrapping, shr_short,
+};
+use crate::mode::{FloatVertices, VertexPath};
 use crate::setup::SUBPIXEL_LIMIT;
+use crate::target::MAX_SCREEN;
 use crate::{Mat4, Mesh};
 
 /// The screen as the vertex and set-up stages see it.
@@ -45,8 +50,8 @@ pub struct WinVertex<const N: usize> {
     pub fy: AttrCoord,
     /// Depth in `u16` units, 16.8, in `0 ..= 65535 << 8`.
     pub z: DepthQ,
-    /// `1/h`.
-    pub inv_h: f32,
+    /// What the vertex path keeps of `1/h` ([`PerspKey`]).
+    pub persp: PerspKey,
     /// Varyings.
     pub var: [i32; N],
 }
@@ -61,13 +66,14 @@ impl WinVertex<0> {
             fx: self.fx,
             fy: self.fy,
             z: self.z,
-            inv_h: self.inv_h,
+            persp: self.persp,
             var,
         }
     }
 }
 
-/// Divides, maps to the window and snaps; `None` if not finite or out of range.
+/// Divides, maps to the window and snaps (float path); `None` if not finite
+/// or out of range.
 #[inline]
 pub fn to_window<const N: usize>(v: &ClipVertex<N>, vp: &Viewport) -> Option<WinVertex<N>> {
     window(&v.pos, vp).map(|w| w.with(v.var))
@@ -76,7 +82,7 @@ pub fn to_window<const N: usize>(v: &ClipVertex<N>, vp: &Viewport) -> Option<Win
 /// [`to_window`] of a position. Out of line: once per vertex, from the
 /// vertex stage and from clipping, for any number of varyings.
 #[inline(never)]
-fn window(pos: &[f32; 4], vp: &Viewport) -> Option<WinVertex<0>> {
+pub(crate) fn window(pos: &[f32; 4], vp: &Viewport) -> Option<WinVertex<0>> {
     let [x, y, z, h] = *pos;
     let inv_h = 1.0 / h;
     let xw = (x * inv_h + 1.0) * vp.half_w;
@@ -113,7 +119,191 @@ fn window(pos: &[f32; 4], vp: &Viewport) -> Option<WinVertex<0>> {
         fx: floor_i32(xw * fine + 0.5),
         fy: floor_i32(yw * fine + 0.5),
         z: zq,
-        inv_h,
+        persp: inv_h.to_bits(),
+        var: [],
+    })
+}
+
+/// Perspective weights from the float path's keys (the bits of `1/h`, all
+/// positive and finite): each `1/h` over the largest, in 0.24.
+#[inline(never)]
+pub(crate) fn float_weights(keys: [PerspKey; 3]) -> [PerspWeight; 3] {
+    let inv_h = keys.map(f32::from_bits);
+    let full = (1u32 << PERSP_BITS) as f32;
+    let m = inv_h[0].max(inv_h[1]).max(inv_h[2]);
+    inv_h.map(|c| ((c / m) * full + 0.5).clamp(1.0, full) as u32)
+}
+
+/// Perspective weights from the integer path's keys (`h` in clip units,
+/// positive): `h_min / h` in 0.24, through one reciprocal per corner.
+#[inline(never)]
+pub(crate) fn int_weights(keys: [PerspKey; 3]) -> [PerspWeight; 3] {
+    let m = keys[0].min(keys[1]).min(keys[2]);
+    keys.map(|h| {
+        if h == m {
+            return 1 << PERSP_BITS;
+        }
+        let r = Recip::new32(h);
+        // m r ~ 2^shift m / h, m < 2^30: under 2^62.
+        let w = mul_uu(m, r.mant) >> (r.shift - PERSP_BITS);
+        w.clamp(1, 1 << PERSP_BITS) as u32
+    })
+}
+
+/// The integer path's transform: the matrix in fixed point with one
+/// exponent for all its linear coefficients, positions scaled by one
+/// exponent of the mesh, clip coordinates in `i32`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct IntTransform {
+    /// Rows `x, y, z, h`: the three linear coefficients, `m 2^a`.
+    m: [[i32; 3]; 4],
+    /// The rows' translations, `t 2^(a + s)`.
+    t: [i64; 4],
+    /// Positions are taken as `p 2^s`.
+    s: i32,
+    /// False when the matrix is not finite: every vertex is then outside.
+    ok: bool,
+}
+
+/// `trunc(c 2^s)` on the bits of `c` (no float operation), for results
+/// under `2^62` in magnitude; larger ones are not produced by the callers.
+/// Out of line: 16 calls per draw.
+#[inline(never)]
+fn fixed_of(c: f32, s: i32) -> i64 {
+    let b = c.to_bits();
+    let e = ((b >> 23) & 0xFF) as i32;
+    let m = b & 0x7F_FFFF;
+    // c = M 2^(e - 150), subnormals with e = 1.
+    let (m, e) = if e == 0 { (m, 1) } else { (m | 0x80_0000, e) };
+    let sh = e - 150 + s;
+    let mag = if sh >= 0 {
+        i64::from(m) << sh.min(38)
+    } else if sh > -32 {
+        i64::from(m >> (-sh))
+    } else {
+        0
+    };
+    if b >> 31 != 0 { -mag } else { mag }
+}
+
+/// [`fixed_of`] for results under `2^31`, in 32-bit operations (called,
+/// not inlined, when fixel is built for size).
+#[cfg_attr(fixel_small, inline(never))]
+#[cfg_attr(not(fixel_small), inline)]
+fn fixed32_of(c: f32, s: i32) -> i32 {
+    let b = c.to_bits();
+    let e = ((b >> 23) & 0xFF) as i32;
+    let m = b & 0x7F_FFFF;
+    let (m, e) = if e == 0 { (m, 1) } else { (m | 0x80_0000, e) };
+    let sh = e - 150 + s;
+    let mag = if sh >= 0 {
+        (m << sh.min(7)) as i32
+    } else if sh > -32 {
+        (m >> (-sh)) as i32
+    } else {
+        0
+    };
+    if b >> 31 != 0 { -mag } else { mag }
+}
+
+/// The largest biased exponent among `c`.
+fn max_exponent(c: impl IntoIterator<Item = f32>) -> i32 {
+    c.into_iter()
+        .fold(0, |m, c| m.max(((c.to_bits() >> 23) & 0xFF) as i32))
+}
+
+impl IntTransform {
+    /// `mvp` for the positions of `mesh`. Every coordinate is under
+    /// `2^(e - 126)` (`e` the mesh's largest exponent), so positions
+    /// `p 2^s` with `s = 156 - e` are under `2^30`; coefficients `m 2^a`
+    /// under `2^30` and translations `t 2^(a + s)` under `2^60`, so that
+    /// each row's sum is under `2^62` and its high word, the clip
+    /// coordinate, under `2^30`. Computed on the bits: the same integers on
+    /// every target.
+    #[inline(never)]
+    pub fn new(mvp: &Mat4, mesh: &Mesh<'_>) -> IntTransform {
+        let c = &mvp.cols;
+        let ok = c.iter().flatten().all(|v| v.is_finite());
+        let s = 156 - mesh.position_exponent() as i32;
+        let em = max_exponent(c[..3].iter().flatten().copied());
+        let et = max_exponent(c[3]);
+        let a = (156 - em).min(186 - et - s);
+        let mut m = [[0i32; 3]; 4];
+        let mut t = [0i64; 4];
+        for (r, (m, t)) in m.iter_mut().zip(&mut t).enumerate() {
+            for (j, m) in m.iter_mut().enumerate() {
+                *m = fixed_of(c[j][r], a) as i32;
+            }
+            *t = fixed_of(c[3][r], a + s);
+        }
+        IntTransform { m, t, s, ok }
+    }
+
+    /// Clip coordinates of `p`, each under `2^30` in magnitude; `h` 0 when
+    /// the matrix is not finite.
+    #[inline]
+    pub fn apply(&self, p: [f32; 3]) -> [i32; 4] {
+        if !self.ok {
+            return [0; 4];
+        }
+        let p = p.map(|c| fixed32_of(c, self.s));
+        let mut out = [0i32; 4];
+        for (r, o) in out.iter_mut().enumerate() {
+            let m = &self.m[r];
+            // |sum| < 3 2^60 + 2^60: its high word is under 2^30.
+            let sum = mul_ii(m[0], p[0]) + mul_ii(m[1], p[1]) + mul_ii(m[2], p[2]) + self.t[r];
+            *o = (sum >> 32) as i32;
+        }
+        out
+    }
+}
+
+/// `n / h` in 32.32 through `h`'s reciprocal, for `h >= 1`: `None` when
+/// `|n / h| >= 2^15` (beyond any guard band).
+#[inline]
+fn ratio(n: i32, r: Recip) -> Option<i64> {
+    // n r ~ 2^shift n / h with shift = 31 + bits(h): one shift to 2^32.
+    let q = shr_short(mul_iu(n, r.mant), r.shift - 32);
+    (q.unsigned_abs() < 1 << 47).then_some(q)
+}
+
+/// The integer path's divide: window coordinates of clip position `p`
+/// (`|x|, |y|, |z|, h < 2^30`), from one reciprocal of `h`; `None` when
+/// `h <= 0` or out of range.
+#[inline(never)]
+pub(crate) fn window_int(p: &[i32; 4], vp: &Viewport) -> Option<WinVertex<0>> {
+    let [x, y, z, h] = *p;
+    if h <= 0 || h >= 1 << 30 {
+        return None;
+    }
+    let r = Recip::new32(h as u32);
+    // x/h + 1 and 1 - y/h in 32.32; times the screen's size in pixels,
+    // shifted to 16.16 and 24.8 of half of it.
+    let (nx, ny) = (ratio(x + h, r)?, ratio(h - y, r)?);
+    let size = |s: i32| s.clamp(0, MAX_SCREEN as i32) as u16;
+    let (px, py) = (
+        mul_wide_short(nx, size(vp.width)),
+        mul_wide_short(ny, size(vp.height)),
+    );
+    let (sx, sy) = (
+        ((px + (1 << 24)) >> 25) as i32,
+        ((py + (1 << 24)) >> 25) as i32,
+    );
+    let lim = SUBPIXEL_LIMIT;
+    if !(sx.unsigned_abs() < lim as u32 && sy.unsigned_abs() < lim as u32) {
+        return None;
+    }
+    let zmax = 65535 << DEPTH_FRAC_BITS;
+    // (z/h + 1) / 2 in [0, 1] (inside the near and far planes).
+    let nz = ratio(z.saturating_add(h), r)?.clamp(0, 1 << 33);
+    let zq = ((mul_wrapping(nz, zmax) + (1 << 32)) >> 33).clamp(0, i64::from(zmax)) as i32;
+    Some(WinVertex {
+        x: sx,
+        y: sy,
+        fx: ((px + (1 << 16)) >> 17) as i32,
+        fy: ((py + (1 << 16)) >> 17) as i32,
+        z: zq,
+        persp: h as u32,
         var: [],
     })
 }
@@ -122,15 +312,16 @@ fn window(pos: &[f32; 4], vp: &Viewport) -> Option<WinVertex<0>> {
 /// of a fan from its first corner, in order. Every corner must divide, or
 /// nothing is handed and the answer is false. The draw and the binning both
 /// walk clipped triangles here.
-pub(crate) fn fan<const N: usize>(
-    poly: &Polygon<N>,
+pub(crate) fn fan<const N: usize, V: VertexPath>(
+    poly: &Polygon<N, V::Clip>,
     vp: &Viewport,
     mut each: impl FnMut([&WinVertex<N>; 3]),
 ) -> bool {
     let mut win: heapless::Vec<WinVertex<N>, 9> = heapless::Vec::new();
     for v in poly {
-        match to_window(v, vp) {
+        match V::window(&v.pos, vp) {
             Some(w) => {
+                let w = w.with(v.var);
                 let _ = win.push(w);
             }
             None => return false,
@@ -167,7 +358,7 @@ fn floor_i32(x: f32) -> i32 {
 
 /// Entries of the post-transform cache [`draw`](crate::draw) keeps on its
 /// stack: grid and sphere meshes reuse each vertex within about one row of
-/// triangles, so 64 entries (36 bytes each; 2,480 bytes with the draw's transform,
+/// triangles, so 64 entries (36 bytes each; 2,488 bytes with the draw's transform,
 /// viewport and planes) catch most reuse.
 pub const CACHE: usize = 64;
 
@@ -195,14 +386,14 @@ pub enum Corners {
 /// The post-transform cache of a draw call, direct-mapped by vertex index,
 /// in storage the caller owns: `K` entries of 36 bytes (`K` a power of two;
 /// another `K` fails to compile), and the draw's transform, viewport and
-/// clip planes (176 bytes), which then stay off the stack too. A draw
+/// clip planes (184 bytes), which then stay off the stack too. A draw
 /// resets it, so one cache serves any number of draws, one at a time.
 ///
 /// ```
 /// use fixel::VertexCache;
-/// // 2,480 bytes of static RAM instead of stack, for `draw_cached`.
+/// // 2,488 bytes of static RAM instead of stack, for `draw_cached`.
 /// static CACHE: std::sync::Mutex<VertexCache<64>> = std::sync::Mutex::new(VertexCache::new());
-/// assert_eq!(core::mem::size_of::<VertexCache<64>>(), 64 * 36 + 176);
+/// assert_eq!(core::mem::size_of::<VertexCache<64>>(), 64 * 36 + 184);
 /// ```
 #[derive(Debug, Clone)]
 pub struct VertexCache<const K: usize = CACHE> {
@@ -238,13 +429,15 @@ impl<const K: usize> Default for VertexCache<K> {
     }
 }
 
-/// The vertex stage of one draw call, over a caller's [`VertexCache`].
-pub struct VertexStage<'m, 'c, const K: usize = CACHE> {
+/// The vertex stage of one draw call, over a caller's [`VertexCache`], in
+/// the arithmetic of `V`.
+pub struct VertexStage<'m, 'c, const K: usize = CACHE, V: VertexPath = FloatVertices> {
     positions: &'m [[f32; 3]],
     cache: &'c mut VertexCache<K>,
+    xf: V::Transform,
 }
 
-impl<'m, 'c, const K: usize> VertexStage<'m, 'c, K> {
+impl<'m, 'c, const K: usize, V: VertexPath> VertexStage<'m, 'c, K, V> {
     /// The stage for `mesh` under `mvp` on a `width x height` screen,
     /// emptying `cache`.
     ///
@@ -253,7 +446,7 @@ impl<'m, 'c, const K: usize> VertexStage<'m, 'c, K> {
     /// use fixel::{Mat4, Mesh};
     /// let mesh = Mesh::new(&[[0.0, 0.0, 0.5], [100.0, 0.0, 0.5], [0.0, 1.0, 0.5]], &[[0, 1, 2]]).unwrap();
     /// let mut cache = VertexCache::<16>::new();
-    /// let mut stage = VertexStage::new(&mesh, &Mat4::IDENTITY, 320, 240, &mut cache);
+    /// let mut stage = VertexStage::<16>::new(&mesh, &Mat4::IDENTITY, 320, 240, &mut cache);
     /// assert!(stage.get(0).win.is_some());
     /// assert_eq!(stage.get(1).win, None); // outside the guard band
     /// ```
@@ -270,6 +463,7 @@ impl<'m, 'c, const K: usize> VertexStage<'m, 'c, K> {
         cache.planes = Planes::new(width, height);
         VertexStage {
             positions: mesh.positions(),
+            xf: V::transform(mvp, mesh),
             cache,
         }
     }
@@ -292,7 +486,7 @@ impl<'m, 'c, const K: usize> VertexStage<'m, 'c, K> {
         idx: [u16; 3],
         codes: [u8; 3],
         var: [[i32; N]; 3],
-        poly: &mut Polygon<N>,
+        poly: &mut Polygon<N, V::Clip>,
     ) -> bool {
         poly.clear();
         for (i, var) in idx.into_iter().zip(var) {
@@ -307,13 +501,13 @@ impl<'m, 'c, const K: usize> VertexStage<'m, 'c, K> {
     /// Clip coordinates `(x, y, z, h)` of vertex `i` (computed anew: only
     /// clipping needs them, and the same bits come out every time).
     #[inline(never)]
-    pub fn clip_pos(&self, i: u16) -> [f32; 4] {
+    pub fn clip_pos(&self, i: u16) -> V::Clip {
         let p = self
             .positions
             .get(usize::from(i))
             .copied()
             .unwrap_or_default();
-        self.cache.mvp.transform(p)
+        V::clip_pos(&self.cache.mvp, &self.xf, p)
     }
 
     /// Vertex `i`, transformed (from the cache when it is there).
@@ -347,9 +541,9 @@ impl<'m, 'c, const K: usize> VertexStage<'m, 'c, K> {
     #[inline(never)]
     fn miss(&mut self, i: u16, slot: usize) {
         let pos = self.clip_pos(i);
-        let code = self.cache.planes.outcode(&pos);
+        let code = V::outcode(&self.cache.planes, &pos);
         let win = if code == 0 {
-            window(&pos, &self.cache.vp)
+            V::window(&pos, &self.cache.vp)
         } else {
             None
         };
@@ -359,6 +553,56 @@ impl<'m, 'c, const K: usize> VertexStage<'m, 'c, K> {
         ) {
             *tag = u32::from(i);
             *e = Transformed { code, win };
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use super::*;
+
+    /// The conversions on the bits truncate `c 2^s` exactly, for every
+    /// exponent and sign (against `f64`, where scaling by 2^s is exact).
+    #[test]
+    fn fixed_point_conversions_truncate_exactly() {
+        let mut r = crate::tests::Rng(17);
+        for _ in 0..200_000 {
+            let c = f32::from_bits(r.next() as u32);
+            if !c.is_finite() {
+                continue;
+            }
+            let e = ((c.to_bits() >> 23) & 0xFF) as i32;
+            // Scales that keep |c 2^s| under 2^62 (and 2^30 for the 32-bit one).
+            let s = 186 - e - (r.next() % 200) as i32;
+            let exact = (f64::from(c) * 2f64.powi(s)).trunc();
+            assert_eq!(fixed_of(c, s) as f64, exact, "{c:e} 2^{s}");
+            let s32 = 156 - e - (r.next() % 60) as i32;
+            let exact32 = (f64::from(c) * 2f64.powi(s32)).trunc();
+            assert_eq!(f64::from(fixed32_of(c, s32)), exact32, "{c:e} 2^{s32}");
+        }
+    }
+
+    /// The integer transform's clip coordinates stay under 2^30 for every
+    /// position of the mesh, whatever the matrix.
+    #[test]
+    fn integer_clip_coordinates_stay_in_range() {
+        let mut r = crate::tests::Rng(3);
+        for _ in 0..2_000 {
+            let scale = 2f32.powi((r.next() % 60) as i32 - 30);
+            let pos: std::vec::Vec<[f32; 3]> = (0..8)
+                .map(|_| [0; 3].map(|_| r.f(-1.0, 1.0) * scale))
+                .collect();
+            let tris = [[0u16, 1, 2]];
+            let mesh = Mesh::new(&pos, &tris).unwrap();
+            let mut m = Mat4::IDENTITY;
+            for c in m.cols.iter_mut().flatten() {
+                *c = r.f(-1.0, 1.0) * 2f32.powi((r.next() % 40) as i32 - 20);
+            }
+            let xf = IntTransform::new(&m, &mesh);
+            for p in &pos {
+                assert!(xf.apply(*p).iter().all(|c| c.unsigned_abs() < 1 << 30));
+            }
         }
     }
 }

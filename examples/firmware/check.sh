@@ -71,8 +71,7 @@ fi
 # The minimal image: one scene, one shader, one mode; budgets of fixel .text
 # (functions named fixel::, see fixel-size.sh) and of the stack one draw uses.
 echo
-echo "minimal (sphere_floor, Unfiltered nearest, mode::Span16, mode::DepthTest, draw_cached):"
-grep '^scene=sphere_floor_nearest_span16 ' "$out/host-crc.txt" | awk '{print $1, $2, $3}' > "$out/minimal-host.txt"
+echo "minimal (sphere_floor, Unfiltered nearest, mode::Span16, mode::DepthTest, draw_cached; FloatVertices on the M4F, IntVertices on ARMv6-M):"
 text_budget=16384
 stack_budget=2048
 for t in thumbv7em-none-eabihf thumbv6m-none-eabi; do
@@ -85,6 +84,8 @@ for t in thumbv7em-none-eabihf thumbv6m-none-eabi; do
       -semihosting-config enable=on,target=native -icount shift=7 -kernel "$elf" | grep '^scene=')"
     sizes="$(bash "$here/fixel-size.sh" "$elf")"
     echo "  $t profile=$prof: $line $sizes"
+    # The host's line of the scene the image says it drew (its vertex path's).
+    grep "^$(echo "$line" | awk '{print $1}') " "$out/host-crc.txt" | awk '{print $1, $2, $3}' > "$out/minimal-host.txt"
     echo "$line" | awk '{print $1, $2, $3}' | diff -u "$out/minimal-host.txt" - >/dev/null ||
       { echo "minimal ($t, $prof): CRC differs from the host's" >&2; status=1; }
     if [ "$prof" = minimal ]; then

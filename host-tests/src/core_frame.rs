@@ -6,6 +6,7 @@
 use crate::metrics::Candidate;
 use crate::reference::{self, DrawCall, M4, RefMaterial, RefScene};
 use embedded_graphics_core::pixelcolor::{PixelColor, Rgb888, RgbColor};
+use fixel::mode::IntVertices;
 use fixel::{
     Camera, Corner, Cull, DrawOptions, Framebuffer, Interp, Mat4, Mesh, Perspective, Shader, Stats,
     draw,
@@ -51,6 +52,9 @@ pub struct Geometry {
     pub cull: Cull,
     /// Whether a depth buffer is used.
     pub depth: bool,
+    /// Whether the core draws with the integer vertex stage
+    /// ([`fixel::mode::IntVertices`]) rather than the `f32` one.
+    pub int_vertices: bool,
 }
 
 impl Geometry {
@@ -66,6 +70,7 @@ impl Geometry {
             mvp: Mat4::IDENTITY,
             cull: Cull::None,
             depth: false,
+            int_vertices: false,
         }
     }
 
@@ -223,8 +228,19 @@ where
             fb.clear(CLEAR);
             fv.clear(Varyings(None));
         }
-        stats = draw(&mut fb, &mesh, &g.mvp, shader, &opts);
-        let s2 = draw(&mut fv, &mesh, &g.mvp, &Probe(shader), &opts);
+        let (s1, s2) = if g.int_vertices {
+            let opts = opts.with_vertices(IntVertices);
+            (
+                draw(&mut fb, &mesh, &g.mvp, shader, &opts),
+                draw(&mut fv, &mesh, &g.mvp, &Probe(shader), &opts),
+            )
+        } else {
+            (
+                draw(&mut fb, &mesh, &g.mvp, shader, &opts),
+                draw(&mut fv, &mesh, &g.mvp, &Probe(shader), &opts),
+            )
+        };
+        stats = s1;
         assert_eq!(stats, s2, "probe draw statistics");
     }
     for (i, (c, v)) in rgb.iter().zip(var.iter()).enumerate() {

@@ -21,21 +21,27 @@ const FILTERS: [Filter; 3] = [Filter::Nearest, Filter::Bilinear, Filter::Hermite
 const MODES: [Interp; 2] = [Interp::Perspective, Interp::Affine];
 
 /// Runs the contract on `g` with a 4x4 random texture in every filter and
-/// `modes`; panics listing every broken line.
+/// `modes`, on both vertex paths; panics listing every broken line.
 fn contract(name: &str, g: &Geometry, modes: &[Interp], min_pixels: usize) {
     let tex = random_colors(16, 5);
     let mut bad = Vec::new();
-    for f in FILTERS {
-        for &m in modes {
-            let (o, _) = run_texture(name, g, [4, 4], &tex, [Wrap::Repeat; 2], f, m);
-            assert!(
-                o.comparison.compared >= min_pixels,
-                "{name}: only {} pixels drawn ({:?})",
-                o.comparison.compared,
-                o.stats
-            );
-            for e in contract_failures(&o) {
-                bad.push(format!("{name} {f:?} {m:?}: {e}"));
+    for int in [false, true] {
+        let g = &Geometry {
+            int_vertices: int,
+            ..g.clone()
+        };
+        for f in FILTERS {
+            for &m in modes {
+                let (o, _) = run_texture(name, g, [4, 4], &tex, [Wrap::Repeat; 2], f, m);
+                assert!(
+                    o.comparison.compared >= min_pixels,
+                    "{name}: only {} pixels drawn ({:?})",
+                    o.comparison.compared,
+                    o.stats
+                );
+                for e in contract_failures(&o) {
+                    bad.push(format!("{name} {f:?} {m:?} int {int}: {e}"));
+                }
             }
         }
     }

@@ -7,7 +7,7 @@ use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
 use fixel::VertexCache;
 use fixel::material::{Texture, Unfiltered};
 use fixel::mode::{Affine, AnyDepth, DepthMode, DepthTest, Interpolation, NoDepth, PerPixel};
-use fixel::mode::{Span8, Span16, Span32};
+use fixel::mode::{FloatVertices, Span8, Span16, Span32};
 use fixel::{
     Camera, Cull, DrawOptions, Framebuffer, Interp, Mat4, MeshBuf, Stats, draw, draw_cached,
 };
@@ -80,6 +80,7 @@ fn same_as_runtime<I: Interpolation, D: DepthMode>(interp: I, depth: D, with_dep
         interp,
         cull: Cull::Back,
         depth,
+        vertices: FloatVertices,
     };
     let a = render(with_depth, |fb, m, mvp| draw(fb, m, mvp, &shader, &runtime));
     let mut cache = VertexCache::<8>::new();
@@ -128,6 +129,7 @@ fn depth_test_without_a_depth_buffer_draws_nothing() {
         interp: Span16,
         cull: Cull::Back,
         depth: DepthTest,
+        vertices: FloatVertices,
     };
     let (px, _, stats) = render(false, |fb, m, mvp| draw(fb, m, mvp, &shader, &opts));
     assert!(stats == Stats::default(), "{stats:?}");
@@ -142,6 +144,7 @@ fn no_depth_ignores_the_depth_buffer() {
         interp: Span16,
         cull: Cull::Back,
         depth: NoDepth,
+        vertices: FloatVertices,
     };
     // With a depth buffer attached, NoDepth draws what a draw without one
     // draws (painter's order) and leaves the buffer cleared.

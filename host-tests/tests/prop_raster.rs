@@ -5,6 +5,7 @@
 
 use embedded_graphics_core::pixelcolor::{Rgb888, RgbColor};
 use fixel::material::{Bilinear, Sampler, Texture, Textured};
+use fixel::mode::IntVertices;
 use fixel::{Cull, DrawOptions, Flat, Framebuffer, Interp, Mat4, Mesh, draw};
 use fixel_host_tests::accuracy::{contract_failures, random_colors, run_texture};
 use fixel_host_tests::core_frame::Geometry;
@@ -124,6 +125,7 @@ proptest! {
     fn watertight_mesh_covers_each_pixel_once(
         jitter in prop::collection::vec((-0.2f32..0.2, -0.2f32..0.2), 81),
         (e, near) in eye(),
+        int in any::<bool>(),
     ) {
         // Not edge-on: seen within 80 degrees of its normal, so snapping
         // cannot fold the grid's sub-pixel-thin image over itself (an eye
@@ -155,7 +157,12 @@ proptest! {
         let covered = |mesh: &Mesh| {
             let mut px = vec![Rgb888::BLACK; w * h];
             let mut fb = Framebuffer::new(&mut px, w, h, w).unwrap();
-            draw(&mut fb, mesh, &m, &Flat(Rgb888::WHITE), &DrawOptions::default());
+            let opts = DrawOptions::default();
+            if int {
+                draw(&mut fb, mesh, &m, &Flat(Rgb888::WHITE), &opts.with_vertices(IntVertices));
+            } else {
+                draw(&mut fb, mesh, &m, &Flat(Rgb888::WHITE), &opts);
+            }
             px.iter().map(|p| u32::from(*p == Rgb888::WHITE)).collect::<Vec<u32>>()
         };
         let mut count = vec![0u32; w * h];

@@ -28,8 +28,23 @@ impl Rng {
     }
 }
 
-/// How many triangles of `mesh` cover each pixel (each drawn alone).
-fn coverage(mesh: &Mesh, mvp: &Mat4, w: usize, h: usize, cull: Cull) -> Vec<u32> {
+/// How many triangles of `mesh` cover each pixel (each drawn alone), for
+/// each vertex path: `[float, integer]`.
+fn coverage(mesh: &Mesh, mvp: &Mat4, w: usize, h: usize, cull: Cull) -> [Vec<u32>; 2] {
+    [
+        coverage_by::<mode::FloatVertices>(mesh, mvp, w, h, cull),
+        coverage_by::<mode::IntVertices>(mesh, mvp, w, h, cull),
+    ]
+}
+
+/// [`coverage`] with the vertex path `V`.
+fn coverage_by<V: mode::VertexPath>(
+    mesh: &Mesh,
+    mvp: &Mat4,
+    w: usize,
+    h: usize,
+    cull: Cull,
+) -> Vec<u32> {
     let mut count = vec![0u32; w * h];
     let mut px = vec![Gray8::BLACK; w * h];
     for t in mesh.indices() {
@@ -37,10 +52,7 @@ fn coverage(mesh: &Mesh, mvp: &Mat4, w: usize, h: usize, cull: Cull) -> Vec<u32>
         let single = Mesh::new(mesh.positions(), &one).unwrap();
         px.fill(Gray8::BLACK);
         let mut fb = Framebuffer::new(&mut px, w, h, w).unwrap();
-        let opts = DrawOptions {
-            cull,
-            ..Default::default()
-        };
+        let opts = DrawOptions::new(Interp::Perspective, cull).with_vertices(V::default());
         draw(&mut fb, &single, mvp, &Flat(Gray8::WHITE), &opts);
         for (c, p) in count.iter_mut().zip(&px) {
             *c += u32::from(p.luma() > 0);

@@ -198,18 +198,19 @@ fn uv_sphere_close_up_is_watertight() {
     ] {
         let mvp = camera(eye, [0.0; 3], 0.00001, 10.0, w, h);
         for cull in [Cull::Back, Cull::None] {
-            let cov = coverage(&mesh, &mvp, w, h, cull);
-            // This close the sphere fills the view (its horizon is 50 degrees
-            // or more off axis): every pixel is covered by one front face
-            // (and, without culling, one back face).
-            let expect = if cull == Cull::Back { 1 } else { 2 };
-            let missed = cov.iter().filter(|&&c| c < expect).count();
-            let twice = cov.iter().filter(|&&c| c > expect).count();
-            assert_eq!(
-                (missed, twice),
-                (0, 0),
-                "eye {eye:?} {cull:?}: pixels missed, drawn twice"
-            );
+            for cov in coverage(&mesh, &mvp, w, h, cull) {
+                // This close the sphere fills the view (its horizon is 50 degrees
+                // or more off axis): every pixel is covered by one front face
+                // (and, without culling, one back face).
+                let expect = if cull == Cull::Back { 1 } else { 2 };
+                let missed = cov.iter().filter(|&&c| c < expect).count();
+                let twice = cov.iter().filter(|&&c| c > expect).count();
+                assert_eq!(
+                    (missed, twice),
+                    (0, 0),
+                    "eye {eye:?} {cull:?}: pixels missed, drawn twice"
+                );
+            }
         }
     }
 }
@@ -229,7 +230,7 @@ fn stage_functions_skip_what_the_vertex_stage_cannot_produce() {
         fx,
         fy,
         z,
-        inv_h: 1.0,
+        persp: 1.0f32.to_bits(),
         var: [0i32; 1],
     };
     let ok = [

@@ -18,12 +18,13 @@ fn closed_fan_covers_each_pixel_once() {
         .map(|i| [0, 1 + i, 1 + (i + 1) % n as u16])
         .collect();
     let mesh = Mesh::new(&pos, &tris).unwrap();
-    let cov = coverage(&mesh, &pixel_mvp(w, h), w, h, Cull::None);
-    assert!(
-        cov.iter().all(|&c| c == 1),
-        "{:?}",
-        cov.iter().filter(|&&c| c != 1).count()
-    );
+    for cov in coverage(&mesh, &pixel_mvp(w, h), w, h, Cull::None) {
+        assert!(
+            cov.iter().all(|&c| c == 1),
+            "{:?}",
+            cov.iter().filter(|&&c| c != 1).count()
+        );
+    }
 }
 
 #[test]
@@ -59,9 +60,16 @@ fn jittered_grid_with_random_h_is_watertight() {
             }
         }
         let mesh = Mesh::new(&pos, &tris).unwrap();
-        let cov = coverage(&mesh, &pixel_mvp(w, h), w, h, Cull::None);
-        let bad = cov.iter().filter(|&&c| c != 1).count();
-        assert_eq!(bad, 0, "seed {seed}: {bad} pixels not covered exactly once");
+        for (path, cov) in coverage(&mesh, &pixel_mvp(w, h), w, h, Cull::None)
+            .iter()
+            .enumerate()
+        {
+            let bad = cov.iter().filter(|&&c| c != 1).count();
+            assert_eq!(
+                bad, 0,
+                "seed {seed} path {path}: {bad} pixels not covered exactly once"
+            );
+        }
     }
 }
 
@@ -77,12 +85,13 @@ fn edges_through_pixel_centres_follow_top_left_rule() {
     ];
     let tris = [[0u16, 2, 1], [1, 2, 3]];
     let mesh = Mesh::new(&pos, &tris).unwrap();
-    let cov = coverage(&mesh, &pixel_mvp(w, h), w, h, Cull::None);
-    for y in 0..h {
-        for x in 0..w {
-            // Top edge y = 2.5 and left edge x = 2.5 are in; bottom and right are out.
-            let inside = (2..10).contains(&x) && (2..10).contains(&y);
-            assert_eq!(cov[y * w + x], u32::from(inside), "pixel ({x}, {y})");
+    for cov in coverage(&mesh, &pixel_mvp(w, h), w, h, Cull::None) {
+        for y in 0..h {
+            for x in 0..w {
+                // Top edge y = 2.5 and left edge x = 2.5 are in; bottom and right are out.
+                let inside = (2..10).contains(&x) && (2..10).contains(&y);
+                assert_eq!(cov[y * w + x], u32::from(inside), "pixel ({x}, {y})");
+            }
         }
     }
 }
@@ -115,12 +124,18 @@ fn back_faces_are_culled() {
     let front = Mesh::new(&pos, &[[0, 2, 1]]).unwrap();
     let back = Mesh::new(&pos, &[[0, 1, 2]]).unwrap();
     let mvp = pixel_mvp(w, h);
-    assert!(coverage(&front, &mvp, w, h, Cull::Back).iter().sum::<u32>() > 50);
-    assert_eq!(
-        coverage(&back, &mvp, w, h, Cull::Back).iter().sum::<u32>(),
-        0
+    let sum = |c: [Vec<u32>; 2]| c.map(|c| c.iter().sum::<u32>());
+    assert!(
+        sum(coverage(&front, &mvp, w, h, Cull::Back))
+            .iter()
+            .all(|&s| s > 50)
     );
-    assert!(coverage(&back, &mvp, w, h, Cull::None).iter().sum::<u32>() > 50);
+    assert_eq!(sum(coverage(&back, &mvp, w, h, Cull::Back)), [0, 0]);
+    assert!(
+        sum(coverage(&back, &mvp, w, h, Cull::None))
+            .iter()
+            .all(|&s| s > 50)
+    );
 }
 
 #[test]
@@ -157,8 +172,9 @@ fn huge_ground_quad_seen_from_just_above_renders() {
         }
     }
     // The same with the camera inside the quad's far corner region: still watertight.
-    let cov = coverage(&mesh, &mvp, w, h, Cull::None);
-    assert!(cov.iter().all(|&c| c <= 1));
+    for cov in coverage(&mesh, &mvp, w, h, Cull::None) {
+        assert!(cov.iter().all(|&c| c <= 1));
+    }
 }
 
 #[test]
@@ -171,13 +187,14 @@ fn near_plane_crossing_keeps_the_visible_part() {
         [[-1.0, -1.0, -4.0], [2.0, -1.0, 2.0], [0.0, 2.0, 3.0f32]],
     ] {
         let mesh = Mesh::new(&pos, &[[0, 1, 2]]).unwrap();
-        let cov = coverage(&mesh, &mvp, w, h, Cull::None);
-        assert!(
-            cov.iter().sum::<u32>() > 20,
-            "{pos:?} {}",
-            cov.iter().sum::<u32>()
-        );
-        assert!(cov.iter().all(|&c| c <= 1));
+        for cov in coverage(&mesh, &mvp, w, h, Cull::None) {
+            assert!(
+                cov.iter().sum::<u32>() > 20,
+                "{pos:?} {}",
+                cov.iter().sum::<u32>()
+            );
+            assert!(cov.iter().all(|&c| c <= 1));
+        }
     }
 }
 
@@ -191,11 +208,12 @@ fn vertices_far_outside_screen_are_clipped_not_dropped() {
         premul(-big, big, 1.0),
     ];
     let mesh = Mesh::new(&pos, &[[0, 1, 2]]).unwrap();
-    let cov = coverage(&mesh, &pixel_mvp(w, h), w, h, Cull::None);
-    assert!(
-        cov.iter().all(|&c| c == 1),
-        "a huge triangle over the screen covers all of it"
-    );
+    for cov in coverage(&mesh, &pixel_mvp(w, h), w, h, Cull::None) {
+        assert!(
+            cov.iter().all(|&c| c == 1),
+            "a huge triangle over the screen covers all of it"
+        );
+    }
 }
 
 #[test]

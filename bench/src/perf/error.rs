@@ -309,6 +309,7 @@ mod tests {
             scene: Scene::Cube,
             filter: Some(reference::Filter::Nearest),
             mode: Interp::Span16,
+            int: false,
         };
         let o = run(&case);
         let want = o.uv.expect("cube has uv");

@@ -19,7 +19,8 @@ use embedded_graphics_core::pixelcolor::Rgb565;
 use exit::fail;
 
 use fixel::Framebuffer;
-use fixel::{VertexCache, internal::vertex::VertexStage};
+use fixel::mode::{FloatVertices, IntVertices, VertexPath};
+use fixel::{Mesh, VertexCache, internal::vertex::VertexStage};
 use fixel_scenes::frame::{self, Scenes, Summary};
 
 const TIMER0: *mut u32 = 0x4000_0000 as *mut u32;
@@ -36,6 +37,32 @@ fn timer_start() {
 fn ticks() -> u32 {
     // SAFETY: reading the VALUE register of TIMER0.
     unsafe { read_volatile(TIMER0.add(1)) }
+}
+
+/// Prints the instructions the vertex stage `V` takes for every vertex of
+/// sphere_floor, once each.
+fn vertex_stage<V: VertexPath>(name: &str) {
+    let sf = fixel_scenes::sphere_floor::SphereFloor::new();
+    let mut n = 0u32;
+    let t0 = ticks();
+    if let (Ok(floor), Ok(sphere)) = (sf.floor.mesh(), sf.sphere.mesh()) {
+        let mvp = sf.view_projection.mul(&sf.sphere_model);
+        let meshes: [(Mesh<'_>, _); 2] = [(floor, sf.view_projection), (sphere, mvp)];
+        for (mesh, m) in meshes {
+            let mut cache = VertexCache::<64>::new();
+            let mut stage = VertexStage::<64, V>::new(&mesh, &m, W, H, &mut cache);
+            for i in 0..mesh.positions().len() {
+                n += u32::from(stage.get(i as u16).win.is_some());
+            }
+        }
+    }
+    let t1 = ticks();
+    hprintln!(
+        "stage={} vertices=642 inside={} insns={}",
+        name,
+        n,
+        insns(t0, t1)
+    );
 }
 
 /// Instructions executed between two timer readings (the timer counts down).
@@ -73,28 +100,10 @@ fn main() -> ! {
     let build = insns(t0, ticks());
     hprintln!("build_insns={}", build);
     // The vertex stage alone: transform, outcode and divide every vertex of
-    // sphere_floor once (what a frame pays per vertex before any set-up).
-    {
-        let sf = fixel_scenes::sphere_floor::SphereFloor::new();
-        let mut n = 0u32;
-        let t0 = ticks();
-        if let (Ok(floor), Ok(sphere)) = (sf.floor.mesh(), sf.sphere.mesh()) {
-            let mvp = sf.view_projection.mul(&sf.sphere_model);
-            for (mesh, m) in [(floor, sf.view_projection), (sphere, mvp)] {
-                let mut cache = VertexCache::<64>::new();
-                let mut stage = VertexStage::new(&mesh, &m, W, H, &mut cache);
-                for i in 0..mesh.positions().len() {
-                    n += u32::from(stage.get(i as u16).win.is_some());
-                }
-            }
-        }
-        let t1 = ticks();
-        hprintln!(
-            "stage=vertex vertices=642 inside={} insns={}",
-            n,
-            insns(t0, t1)
-        );
-    }
+    // sphere_floor once (what a frame pays per vertex before any set-up),
+    // in each vertex path.
+    vertex_stage::<FloatVertices>("vertex");
+    vertex_stage::<IntVertices>("vertex_int");
     for &scene in frame::SCENES {
         // Full frame: clear and render timed separately.
         let Ok(fb) = Framebuffer::new(&mut fb_px[..], W, H, W) else {
@@ -117,7 +126,7 @@ fn main() -> ! {
         // Bands of 16 rows through one 320x16 buffer, triangles binned once.
         let mut band = Summary::new();
         let t3 = ticks();
-        let Ok(bins) = scenes.bin(&mut bin_storage[..], BAND) else {
+        let Ok(bins) = scenes.bin(scene, &mut bin_storage[..], BAND) else {
             fail("bins")
         };
         let mut band_insns = insns(t3, ticks());

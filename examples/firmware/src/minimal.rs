@@ -1,7 +1,9 @@
 //! The smallest useful fixel firmware: `sphere_floor` with one shader
 //! (`Unfiltered` nearest), 16-pixel perspective spans and a `u16` depth
-//! buffer, nothing else linked. It prints one line through semihosting,
-//! `scene=sphere_floor_nearest_span16 crc32=... covered=... insns=... stack_peak=...`,
+//! buffer, nothing else linked, with the vertex path a firmware author
+//! would pick: `FloatVertices` on cores with an FPU, `IntVertices` on
+//! cores without. It prints one line through semihosting,
+//! `scene=sphere_floor_nearest_span16[_int] crc32=... covered=... insns=... stack_peak=...`,
 //! and CI holds fixel's share of its `.text` and its `stack_peak` to the
 //! budgets of the README (16 KB and 2 KB).
 //!
@@ -37,6 +39,19 @@ static mut FB: [Rgb565; WIDTH * HEIGHT] = [BLACK; WIDTH * HEIGHT];
 static mut DEPTH: [u16; WIDTH * HEIGHT] = [0; WIDTH * HEIGHT];
 /// The post-transform cache, in static RAM rather than on the stack.
 static mut CACHE: VertexCache<64> = VertexCache::new();
+
+/// The vertex path: `f32` through the FPU where there is one, integers
+/// where floats would be library calls.
+#[cfg(target_abi = "eabihf")]
+type Vertices = fixel::mode::FloatVertices;
+#[cfg(not(target_abi = "eabihf"))]
+type Vertices = fixel::mode::IntVertices;
+/// The scene line the host prints for this path (`fixel-sim crc`).
+const SCENE: &str = if cfg!(target_abi = "eabihf") {
+    "sphere_floor_nearest_span16"
+} else {
+    "sphere_floor_nearest_span16_int"
+};
 
 fn ticks() -> u32 {
     // SAFETY: reading the VALUE register of the CMSDK TIMER0 of mps2 boards.
@@ -81,6 +96,7 @@ fn draw(
         interp: Span16,
         cull: Cull::Back,
         depth: DepthTest,
+        vertices: Vertices::default(),
     };
     let mut stats = Stats::default();
     for (mesh, mvp) in meshes {
@@ -135,7 +151,8 @@ fn main() -> ! {
     s.add(&px[..], &depth[..]);
     let s = s.finish();
     hprintln!(
-        "scene=sphere_floor_nearest_span16 crc32={:08X} covered={} insns={} stack_peak={} triangles={}",
+        "scene={} crc32={:08X} covered={} insns={} stack_peak={} triangles={}",
+        SCENE,
         s.crc,
         s.covered,
         u64::from(t0.wrapping_sub(t1)) * 40 / 128,

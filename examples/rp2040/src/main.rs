@@ -19,7 +19,7 @@ use embedded_hal_bus::spi::ExclusiveDevice;
 use fixel::VertexCache;
 use fixel::draw_binned_cached;
 use fixel::material::{Texture, Unfiltered};
-use fixel::mode::{DepthTest, Span16};
+use fixel::mode::{DepthTest, IntVertices, Span16};
 use fixel::pixelcolor::{Rgb565, RgbColor};
 use fixel::{Bins, Camera, Cull, DrawOptions, Framebuffer, Mat4, MeshBuf};
 use mipidsi::interface::SpiInterface;
@@ -135,11 +135,14 @@ fn run() -> Result<(), ()> {
     )
     .map_err(|_| ())?;
     let shader = Unfiltered::new(Texture::new(&TEXELS, TEX, TEX).map_err(|_| ())?.into());
-    // The mode and the depth test fixed by type: only that path is linked.
+    // The mode, the depth test and the vertex stage fixed by type: only that
+    // path is linked. The RP2040's Cortex-M0+ has no FPU, so the vertex
+    // stage runs in integers (`IntVertices`, no soft-float call per vertex).
     let opts = DrawOptions {
         interp: Span16,
         cull: Cull::Back,
         depth: DepthTest,
+        vertices: IntVertices,
     };
     // The post-transform cache (32 entries, 1.3 KB: the cube has 24 vertices),
     // kept here rather than on the stack of every draw.

@@ -5,6 +5,7 @@
 use crate::sphere_floor::{self, SceneBins, SphereFloor, TEX, TEXTURE};
 use embedded_graphics_core::pixelcolor::{IntoStorage, Rgb565};
 use fixel::material::{Bilinear, Hermite, Texture, Textured, Unfiltered};
+use fixel::mode::{FloatVertices, IntVertices};
 use fixel::{Framebuffer, Interp, Stats};
 
 /// Screen width of every scene.
@@ -32,6 +33,8 @@ pub struct Scene {
     pub filter: Filter,
     /// Interpolation mode.
     pub interp: Interp,
+    /// The vertex stage in integers ([`IntVertices`]) rather than `f32`.
+    pub int: bool,
 }
 
 impl Scene {
@@ -46,6 +49,15 @@ const fn sf(name: &'static str, filter: Filter, interp: Interp) -> Scene {
         name,
         filter,
         interp,
+        int: false,
+    }
+}
+
+/// [`sf`] with the integer vertex stage.
+const fn sf_int(name: &'static str, filter: Filter, interp: Interp) -> Scene {
+    Scene {
+        int: true,
+        ..sf(name, filter, interp)
     }
 }
 
@@ -76,6 +88,17 @@ pub const SCENES: &[Scene] = &[
     sf(
         "sphere_floor_hermite_span16",
         Filter::Hermite,
+        Interp::Span16,
+    ),
+    sf_int("sphere_floor_int", Filter::Nearest, Interp::Perspective),
+    sf_int(
+        "sphere_floor_nearest_span16_int",
+        Filter::Nearest,
+        Interp::Span16,
+    ),
+    sf_int(
+        "sphere_floor_bilinear_span16_int",
+        Filter::Bilinear,
         Interp::Span16,
     ),
 ];
@@ -111,13 +134,19 @@ impl Scenes {
         self.draw_with(scene, fb, None)
     }
 
-    /// Bins the scene's triangles for bands of `band_rows` rows.
+    /// Bins the triangles of `scene` (its vertex path) for bands of
+    /// `band_rows` rows.
     pub fn bin<'s>(
         &self,
+        scene: Scene,
         storage: &'s mut [u16],
         band_rows: usize,
     ) -> Result<SceneBins<'s>, fixel::Error> {
-        self.sphere_floor.bin(storage, band_rows)
+        if scene.int {
+            self.sphere_floor.bin::<IntVertices>(storage, band_rows)
+        } else {
+            self.sphere_floor.bin::<FloatVertices>(storage, band_rows)
+        }
     }
 
     /// Draws the band `fb` covers, walking only the triangles `bins` lists for it.
@@ -143,9 +172,11 @@ impl Scenes {
         let i = scene.interp;
         macro_rules! go {
             ($shader:expr) => {
-                match bins {
-                    Some(b) => sf.draw_band(fb, &$shader, i, b),
-                    None => sf.draw(fb, &$shader, i),
+                match (bins, scene.int) {
+                    (Some(b), false) => sf.draw_band::<_, _, FloatVertices>(fb, &$shader, i, b),
+                    (Some(b), true) => sf.draw_band::<_, _, IntVertices>(fb, &$shader, i, b),
+                    (None, false) => sf.draw::<_, _, FloatVertices>(fb, &$shader, i),
+                    (None, true) => sf.draw::<_, _, IntVertices>(fb, &$shader, i),
                 }
             };
         }

@@ -3,6 +3,7 @@
 //! 320 x 240 Rgb565 with a `u16` depth buffer.
 
 use embedded_graphics_core::pixelcolor::Rgb565;
+use fixel::mode::{AnyDepth, VertexPath};
 use fixel::{
     Bins, Camera, Cull, DrawOptions, Error, Framebuffer, Interp, Mat4, MeshBuf, Shader, Stats,
     draw, draw_binned,
@@ -92,18 +93,19 @@ impl SphereFloor {
         }
     }
 
-    fn options(interp: Interp) -> DrawOptions {
-        DrawOptions::new(interp, Cull::Back)
+    fn options<V: VertexPath>(interp: Interp) -> DrawOptions<Interp, AnyDepth, V> {
+        DrawOptions::new(interp, Cull::Back).with_vertices(V::default())
     }
 
     /// Bins both meshes for bands of `band_rows` rows, in `storage` (about
-    /// 3 entries per triangle is plenty for 16-row bands).
-    pub fn bin<'s>(
+    /// 3 entries per triangle is plenty for 16-row bands), with the vertex
+    /// path `V` the bands will be drawn with.
+    pub fn bin<'s, V: VertexPath>(
         &self,
         storage: &'s mut [u16],
         band_rows: usize,
     ) -> Result<SceneBins<'s>, Error> {
-        let opts = Self::options(Interp::Perspective);
+        let opts = Self::options::<V>(Interp::Perspective);
         let (a, b) = storage.split_at_mut(storage.len() / 4);
         let floor = self.floor.mesh()?;
         let sphere = self.sphere.mesh()?;
@@ -123,14 +125,14 @@ impl SphereFloor {
     }
 
     /// Draws the triangles of `bins` that touch the band `fb` covers.
-    pub fn draw_band<S: Shader<N, Color = Rgb565>, const N: usize>(
+    pub fn draw_band<S: Shader<N, Color = Rgb565>, const N: usize, V: VertexPath>(
         &self,
         fb: &mut Framebuffer<'_, Rgb565>,
         shader: &S,
         interp: Interp,
         bins: &SceneBins<'_>,
     ) -> Stats {
-        let opts = Self::options(interp);
+        let opts = Self::options::<V>(interp);
         let mut stats = Stats::default();
         if let Ok(floor) = self.floor.mesh() {
             stats += draw_binned(
@@ -150,14 +152,15 @@ impl SphereFloor {
     }
 
     /// Draws the floor, then the sphere, back faces culled, into `fb`
-    /// (which the caller has cleared) with `shader` and `interp`.
-    pub fn draw<S: Shader<N, Color = Rgb565>, const N: usize>(
+    /// (which the caller has cleared) with `shader`, `interp` and the
+    /// vertex path `V`.
+    pub fn draw<S: Shader<N, Color = Rgb565>, const N: usize, V: VertexPath>(
         &self,
         fb: &mut Framebuffer<'_, Rgb565>,
         shader: &S,
         interp: Interp,
     ) -> Stats {
-        let opts = Self::options(interp);
+        let opts = Self::options::<V>(interp);
         let mut stats = Stats::default();
         if let Ok(floor) = self.floor.mesh() {
             stats += draw(fb, &floor, &self.view_projection, shader, &opts);

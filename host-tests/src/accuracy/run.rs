@@ -44,7 +44,8 @@ pub struct Outcome {
 /// material samples a 2-D texture; the sphere map's uv from `sphere_uv` of
 /// the interpolated point).
 pub fn core_candidate(case: &Case) -> (Candidate, fixel::Stats) {
-    let g = geometry(case.scene);
+    let mut g = geometry(case.scene);
+    g.int_vertices = case.int;
     let f = case.filter.unwrap_or(Filter::Nearest);
     let mode = case.mode;
     if let Some((size, texels)) = texture(case.scene) {
@@ -264,6 +265,7 @@ pub fn run_texture(
             scene: Scene::FarUv,
             filter: Some(filter),
             mode,
+            int: g.int_vertices,
         },
         comparison,
         uv,

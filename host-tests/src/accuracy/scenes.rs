@@ -99,22 +99,34 @@ pub struct Case {
     pub filter: Option<Filter>,
     /// The interpolation mode.
     pub mode: Interp,
+    /// The core's vertex stage in integers ([`fixel::mode::IntVertices`]).
+    pub int: bool,
 }
 
 impl Case {
-    /// `scene-filter-mode`, for file names and messages.
+    /// `scene-filter-mode`, and `-int` on the integer vertex path, for file
+    /// names and messages.
     pub fn name(&self) -> String {
         format!(
-            "{}-{}-{}",
+            "{}-{}-{}{}",
             self.scene.name(),
             filter_name(self.filter),
-            self.mode.name()
+            self.mode.name(),
+            if self.int { "-int" } else { "" }
         )
     }
 }
 
-/// Every case: each scene in each of its filters and each mode.
+/// Every case: each scene in each of its filters and each mode, on the
+/// float vertex path and then on the integer one.
 pub fn all_cases() -> Vec<Case> {
+    let float = float_cases();
+    let int = float.iter().map(|c| Case { int: true, ..*c });
+    float.iter().copied().chain(int).collect()
+}
+
+/// The cases on the float vertex path.
+fn float_cases() -> Vec<Case> {
     let mut out = Vec::new();
     for scene in Scene::ALL {
         let filters: &[Option<Filter>] = if scene.filtered() {
@@ -132,6 +144,7 @@ pub fn all_cases() -> Vec<Case> {
                     scene,
                     filter,
                     mode,
+                    int: false,
                 });
             }
         }
