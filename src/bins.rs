@@ -55,7 +55,7 @@ impl<'s, const B: usize> Bins<'s, B> {
     /// the screen needs more than `B` bands, the mesh has more than 65536
     /// triangles, or `storage` cannot hold the lists ([`bin_storage_len`]
     /// entries always can). Keeps a post-transform cache of
-    /// [`CACHE`] entries on its stack (2,488 bytes); [`Bins::new_cached`]
+    /// [`CACHE`] entries on its stack (2,576 bytes); [`Bins::new_cached`]
     /// takes one the caller owns.
     pub fn new<I: Interpolation, D: DepthMode, V: VertexPath>(
         storage: &'s mut [u16],

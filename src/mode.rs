@@ -142,12 +142,12 @@ pub trait VertexPath: Copy + Default {
     const INTEGER: bool;
     #[doc(hidden)]
     type Clip: ClipPos;
+    /// Prepares the draw's transform in `xf` (kept in the caller's
+    /// [`VertexCache`](crate::VertexCache), off the stack).
     #[doc(hidden)]
-    type Transform: Copy;
+    fn prepare(xf: &mut IntTransform, mvp: &Mat4, mesh: &Mesh<'_>);
     #[doc(hidden)]
-    fn transform(mvp: &Mat4, mesh: &Mesh<'_>) -> Self::Transform;
-    #[doc(hidden)]
-    fn clip_pos(mvp: &Mat4, xf: &Self::Transform, p: [f32; 3]) -> Self::Clip;
+    fn clip_pos(mvp: &Mat4, xf: &IntTransform, p: [f32; 3]) -> Self::Clip;
     #[doc(hidden)]
     fn outcode(planes: &Planes, p: &Self::Clip) -> u8;
     #[doc(hidden)]
@@ -173,11 +173,10 @@ pub struct IntVertices;
 impl VertexPath for FloatVertices {
     const INTEGER: bool = false;
     type Clip = [f32; 4];
-    type Transform = ();
     #[inline(always)]
-    fn transform(_: &Mat4, _: &Mesh<'_>) {}
+    fn prepare(_: &mut IntTransform, _: &Mat4, _: &Mesh<'_>) {}
     #[inline(always)]
-    fn clip_pos(mvp: &Mat4, _: &(), p: [f32; 3]) -> [f32; 4] {
+    fn clip_pos(mvp: &Mat4, _: &IntTransform, p: [f32; 3]) -> [f32; 4] {
         mvp.transform(p)
     }
     #[inline(always)]
@@ -197,10 +196,9 @@ impl VertexPath for FloatVertices {
 impl VertexPath for IntVertices {
     const INTEGER: bool = true;
     type Clip = [i32; 4];
-    type Transform = IntTransform;
     #[inline(always)]
-    fn transform(mvp: &Mat4, mesh: &Mesh<'_>) -> IntTransform {
-        IntTransform::new(mvp, mesh)
+    fn prepare(xf: &mut IntTransform, mvp: &Mat4, mesh: &Mesh<'_>) {
+        *xf = IntTransform::new(mvp, mesh);
     }
     #[inline(always)]
     fn clip_pos(_: &Mat4, xf: &IntTransform, p: [f32; 3]) -> [i32; 4] {

@@ -122,7 +122,7 @@ impl core::ops::AddAssign for Stats {
 /// Draws `mesh` transformed by `mvp` (projection * view * model) with
 /// `shader` into `fb`. Cannot fail: input that cannot be drawn is skipped
 /// and counted in the returned [`Stats`]. Keeps a post-transform cache of
-/// [`CACHE`] entries on its stack (2,488 bytes); [`draw_cached`] takes one
+/// [`CACHE`] entries on its stack (2,576 bytes); [`draw_cached`] takes one
 /// the caller owns instead.
 ///
 /// ```

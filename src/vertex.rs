@@ -213,6 +213,14 @@ fn max_exponent(c: impl IntoIterator<Item = f32>) -> i32 {
 }
 
 impl IntTransform {
+    /// No transform: every vertex at the origin (`h` 0, so not drawn).
+    pub const EMPTY: IntTransform = IntTransform {
+        m: [[0; 3]; 4],
+        t: [0; 4],
+        s: 0,
+        ok: false,
+    };
+
     /// `mvp` for the positions of `mesh`. Every coordinate is under
     /// `2^(e - 126)` (`e` the mesh's largest exponent), so positions
     /// `p 2^s` with `s = 156 - e` are under `2^30`; coefficients `m 2^a`
@@ -358,7 +366,7 @@ fn floor_i32(x: f32) -> i32 {
 
 /// Entries of the post-transform cache [`draw`](crate::draw) keeps on its
 /// stack: grid and sphere meshes reuse each vertex within about one row of
-/// triangles, so 64 entries (36 bytes each; 2,488 bytes with the draw's transform,
+/// triangles, so 64 entries (36 bytes each; 2,576 bytes with the draw's transform,
 /// viewport and planes) catch most reuse.
 pub const CACHE: usize = 64;
 
@@ -386,18 +394,19 @@ pub enum Corners {
 /// The post-transform cache of a draw call, direct-mapped by vertex index,
 /// in storage the caller owns: `K` entries of 36 bytes (`K` a power of two;
 /// another `K` fails to compile), and the draw's transform, viewport and
-/// clip planes (184 bytes), which then stay off the stack too. A draw
+/// clip planes, and the integer path's transform (272 bytes), which then stay off the stack too. A draw
 /// resets it, so one cache serves any number of draws, one at a time.
 ///
 /// ```
 /// use fixel::VertexCache;
-/// // 2,488 bytes of static RAM instead of stack, for `draw_cached`.
+/// // 2,576 bytes of static RAM instead of stack, for `draw_cached`.
 /// static CACHE: std::sync::Mutex<VertexCache<64>> = std::sync::Mutex::new(VertexCache::new());
-/// assert_eq!(core::mem::size_of::<VertexCache<64>>(), 64 * 36 + 184);
+/// assert_eq!(core::mem::size_of::<VertexCache<64>>(), 64 * 36 + 272);
 /// ```
 #[derive(Debug, Clone)]
 pub struct VertexCache<const K: usize = CACHE> {
     mvp: Mat4,
+    xf: IntTransform,
     vp: Viewport,
     planes: Planes,
     tags: [u32; K],
@@ -415,6 +424,7 @@ impl<const K: usize> VertexCache<K> {
         let () = Self::POWER_OF_TWO;
         VertexCache {
             mvp: Mat4::IDENTITY,
+            xf: IntTransform::EMPTY,
             vp: Viewport::new(1, 1),
             planes: Planes::new(1, 1),
             tags: [u32::MAX; K],
@@ -434,7 +444,7 @@ impl<const K: usize> Default for VertexCache<K> {
 pub struct VertexStage<'m, 'c, const K: usize = CACHE, V: VertexPath = FloatVertices> {
     positions: &'m [[f32; 3]],
     cache: &'c mut VertexCache<K>,
-    xf: V::Transform,
+    path: core::marker::PhantomData<V>,
 }
 
 impl<'m, 'c, const K: usize, V: VertexPath> VertexStage<'m, 'c, K, V> {
@@ -461,10 +471,11 @@ impl<'m, 'c, const K: usize, V: VertexPath> VertexStage<'m, 'c, K, V> {
         cache.mvp = *mvp;
         cache.vp = Viewport::new(width, height);
         cache.planes = Planes::new(width, height);
+        V::prepare(&mut cache.xf, mvp, mesh);
         VertexStage {
             positions: mesh.positions(),
-            xf: V::transform(mvp, mesh),
             cache,
+            path: core::marker::PhantomData,
         }
     }
 
@@ -507,7 +518,7 @@ impl<'m, 'c, const K: usize, V: VertexPath> VertexStage<'m, 'c, K, V> {
             .get(usize::from(i))
             .copied()
             .unwrap_or_default();
-        V::clip_pos(&self.cache.mvp, &self.xf, p)
+        V::clip_pos(&self.cache.mvp, &self.cache.xf, p)
     }
 
     /// Vertex `i`, transformed (from the cache when it is there).

@@ -3,13 +3,43 @@
 use super::run::Outcome;
 use super::scenes::filter_name;
 
-/// The figures table (markdown) of docs/accuracy.md.
+const HEADER: &str = "| scene | filter | mode | coverage mismatches (unexcused) | identical % | max abs (unexcused; contract) | PSNR dB | uv max | uv p99.9 | vs exact: uv max / magnified / span bound / excess |\n\
+     |---|---|---|---|---|---|---|---|---|---|\n";
+
+/// The figures table (markdown) of docs/accuracy.md: the float vertex
+/// path's cases, then the integer path's rows where they differ from the
+/// float path's.
 pub fn table(outcomes: &[Outcome]) -> String {
-    let mut s = String::from(
-        "| scene | filter | mode | coverage mismatches (unexcused) | identical % | max abs (unexcused; contract) | PSNR dB | uv max | uv p99.9 | vs exact: uv max / magnified / span bound / excess |\n\
-         |---|---|---|---|---|---|---|---|---|---|\n",
-    );
-    for o in outcomes {
+    let (float, int): (Vec<&Outcome>, Vec<&Outcome>) = outcomes.iter().partition(|o| !o.case.int);
+    let mut s = String::from(HEADER);
+    let rows: Vec<String> = float.iter().map(|o| row(o)).collect();
+    for r in &rows {
+        s.push_str(r);
+    }
+    let differ: Vec<String> = int
+        .iter()
+        .map(|o| row(o))
+        .filter(|r| !rows.contains(r))
+        .collect();
+    s.push_str(&format!(
+        "\nWith `IntVertices` ({} cases): {} rows differ from the float path's{}\n",
+        int.len(),
+        differ.len(),
+        if differ.is_empty() { "." } else { ":" }
+    ));
+    if !differ.is_empty() {
+        s.push('\n');
+        s.push_str(HEADER);
+        for r in differ {
+            s.push_str(&r);
+        }
+    }
+    s
+}
+
+/// One outcome's row.
+fn row(o: &Outcome) -> String {
+    {
         let c = &o.comparison;
         let m = |a: [u8; 3]| a.iter().copied().max().unwrap_or(0);
         let uv = if c.uv_samples > 0 {
@@ -27,7 +57,7 @@ pub fn table(outcomes: &[Outcome]) -> String {
             )
         });
         let mc = o.max_abs_contract.iter().copied().fold(0.0, f64::max);
-        s.push_str(&format!(
+        format!(
             "| {} | {} | {} | {} ({}) | {:.2} | {} ({}; {}) | {:.1} | {} | {} | {} |\n",
             o.case.scene.name(),
             filter_name(o.case.filter),
@@ -42,7 +72,6 @@ pub fn table(outcomes: &[Outcome]) -> String {
             uv.0,
             uv.1,
             span,
-        ));
+        )
     }
-    s
 }

@@ -17,6 +17,8 @@
 //!   bands equal the full frame bit for bit, and their pixel counts add up;
 //! * the embedded-graphics overlay (fill_solid, fill_contiguous, draw_iter)
 //!   drawn into every band assembles into the full frame's;
+//! * both vertex paths: each scene draws with `FloatVertices` or
+//!   `IntVertices` (half and half), binned and drawn with the same;
 //! * determinism: every fourth iteration is run twice and must give the
 //!   same bits (and `--iters N` prints a digest of all bits, to compare
 //!   across runs and machines);
@@ -55,6 +57,7 @@ use fixel::material::{
     SmoothStripes, SphereMap, Stripes, Texture, Textured, Unfiltered, ValueNoise, Volume,
     VolumeSampler, VolumeShader, Wrap,
 };
+use fixel::mode::IntVertices;
 use fixel::{
     Bins, Camera, Corner, Cull, DrawOptions, Flat, Framebuffer, Interp, Mat4, Mesh, MeshBuf,
     Shader, Stats, VertexColor, draw, draw_binned,
@@ -547,7 +550,49 @@ struct Frame {
     d0: u16,
     mvps: Vec<Mat4>,
     opts: DrawOptions,
+    /// The vertex stage in integers (`IntVertices`) rather than `f32`.
+    int: bool,
     overlay: Vec<Overlay>,
+}
+
+impl Frame {
+    /// `draw` with the frame's options and vertex path.
+    fn draw<S: Shader<N, Color = Rgb565>, const N: usize>(
+        &self,
+        fb: &mut Framebuffer<'_, Rgb565>,
+        mesh: &Mesh<'_>,
+        m: &Mat4,
+        shader: &S,
+    ) -> Stats {
+        if self.int {
+            draw(fb, mesh, m, shader, &self.opts.with_vertices(IntVertices))
+        } else {
+            draw(fb, mesh, m, shader, &self.opts)
+        }
+    }
+
+    /// `draw_binned` with the frame's options and vertex path.
+    fn draw_binned<S: Shader<N, Color = Rgb565>, const N: usize>(
+        &self,
+        fb: &mut Framebuffer<'_, Rgb565>,
+        mesh: &Mesh<'_>,
+        m: &Mat4,
+        shader: &S,
+        b: &Bins<'_, MAX_BANDS>,
+    ) -> Stats {
+        if self.int {
+            draw_binned(
+                fb,
+                mesh,
+                m,
+                shader,
+                &self.opts.with_vertices(IntVertices),
+                b,
+            )
+        } else {
+            draw_binned(fb, mesh, m, shader, &self.opts, b)
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -646,7 +691,7 @@ fn render<S: Shader<N, Color = Rgb565>, const N: usize>(
         }
         for m in &f.mvps {
             CURRENT.with(|c| c.set((*m, w, h)));
-            let s = draw(&mut fb, mesh, m, shader, &f.opts);
+            let s = f.draw(&mut fb, mesh, m, shader);
             ensure!(
                 s.triangles == mesh.len() as u64,
                 "draw: {} triangles submitted of {}",
@@ -684,7 +729,20 @@ fn render<S: Shader<N, Color = Rgb565>, const N: usize>(
         }
         let _ = rest;
         for (m, part) in f.mvps.iter().zip(parts) {
-            match Bins::new(part, mesh, m, &f.opts, w, h, band_rows) {
+            let binned = if f.int {
+                Bins::new(
+                    part,
+                    mesh,
+                    m,
+                    &f.opts.with_vertices(IntVertices),
+                    w,
+                    h,
+                    band_rows,
+                )
+            } else {
+                Bins::new(part, mesh, m, &f.opts, w, h, band_rows)
+            };
+            match binned {
                 Ok(b) => out.push(b),
                 Err(e) => {
                     return Err(format!(
@@ -725,9 +783,9 @@ fn render<S: Shader<N, Color = Rgb565>, const N: usize>(
             for (m, b) in f.mvps.iter().zip(&bins) {
                 CURRENT.with(|c| c.set((*m, w, h)));
                 let s = if via_bins {
-                    draw_binned(&mut fb, mesh, m, shader, &f.opts, b)
+                    f.draw_binned(&mut fb, mesh, m, shader, b)
                 } else {
-                    draw(&mut fb, mesh, m, shader, &f.opts)
+                    f.draw(&mut fb, mesh, m, shader)
                 };
                 band_pixels += s.pixels;
             }
@@ -825,6 +883,7 @@ fn scene(r: &mut Rng) -> Result<Outcome, String> {
         );
     }
     let f = Frame {
+        int: r.chance(1, 2),
         width,
         height,
         depth,
