@@ -36,20 +36,23 @@ impl<'a> Mesh<'a> {
         if positions.len() > 1 << 16 {
             return Err(Error::TooManyVertices(positions.len()));
         }
-        if let Some(vertex) = positions
+        // One pass over the bits: the largest exponent field, which is 255
+        // exactly when some coordinate is NaN or infinite.
+        let pos_exp = positions
             .iter()
-            .position(|p| p.iter().any(|c| !c.is_finite()))
-        {
+            .flatten()
+            .fold(0u32, |m, c| m.max((c.to_bits() >> 23) & 0xFF));
+        if pos_exp == 0xFF {
+            let vertex = positions
+                .iter()
+                .position(|p| p.iter().any(|c| !c.is_finite()))
+                .unwrap_or(0);
             return Err(Error::NonFinite {
                 table: "position",
                 vertex,
             });
         }
-        // Finite coordinates: the exponent field is at most 254.
-        let pos_exp = positions
-            .iter()
-            .flatten()
-            .fold(0u32, |m, c| m.max((c.to_bits() >> 23) & 0xFF)) as u8;
+        let pos_exp = pos_exp as u8;
         for (triangle, t) in triangles.iter().enumerate() {
             for &index in t {
                 if usize::from(index) >= positions.len() {

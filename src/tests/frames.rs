@@ -239,6 +239,17 @@ fn bad_meshes_are_errors() {
             .with_uvs(&[[f32::NAN, 0.0]; 3]),
         Err(Error::NonFinite { table: "uv", .. })
     ));
+    for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+        let mut q = [[0.5f32; 3]; 4];
+        q[2][1] = bad;
+        assert!(matches!(
+            Mesh::new(&q, &[[0, 1, 2]]),
+            Err(Error::NonFinite {
+                table: "position",
+                vertex: 2
+            })
+        ));
+    }
     assert!(matches!(
         MeshBuf::<10, 10>::cube(),
         Err(Error::Capacity { .. })
