@@ -165,25 +165,30 @@ pub struct IntTransform {
     ok: bool,
 }
 
+/// `c = ±M 2^(E - 150)` from the bits of `c`: its sign, its 24-bit
+/// significand `M` and the shift `E - 150 + s` that takes `M` to `c 2^s`
+/// (subnormals with `E = 1`).
+#[inline(always)]
+fn decode(c: f32, s: i32) -> (bool, u32, i32) {
+    let b = c.to_bits();
+    let e = ((b >> 23) & 0xFF) as i32;
+    let m = b & 0x7F_FFFF;
+    let (m, e) = if e == 0 { (m, 1) } else { (m | 0x80_0000, e) };
+    (b >> 31 != 0, m, e - 150 + s)
+}
+
 /// `trunc(c 2^s)` on the bits of `c` (no float operation), for results
 /// under `2^62` in magnitude; larger ones are not produced by the callers.
 /// Out of line: 16 calls per draw.
 #[inline(never)]
 fn fixed_of(c: f32, s: i32) -> i64 {
-    let b = c.to_bits();
-    let e = ((b >> 23) & 0xFF) as i32;
-    let m = b & 0x7F_FFFF;
-    // c = M 2^(e - 150), subnormals with e = 1.
-    let (m, e) = if e == 0 { (m, 1) } else { (m | 0x80_0000, e) };
-    let sh = e - 150 + s;
-    let mag = if sh >= 0 {
-        i64::from(m) << sh.min(38)
-    } else if sh > -32 {
-        i64::from(m >> (-sh))
-    } else {
-        0
+    let (neg, m, sh) = decode(c, s);
+    let mag = match sh {
+        0.. => i64::from(m) << sh.min(38),
+        -31..0 => i64::from(m >> -sh),
+        _ => 0,
     };
-    if b >> 31 != 0 { -mag } else { mag }
+    if neg { -mag } else { mag }
 }
 
 /// [`fixed_of`] for results under `2^31`, in 32-bit operations (called,
@@ -191,19 +196,13 @@ fn fixed_of(c: f32, s: i32) -> i64 {
 #[cfg_attr(fixel_small, inline(never))]
 #[cfg_attr(not(fixel_small), inline)]
 fn fixed32_of(c: f32, s: i32) -> i32 {
-    let b = c.to_bits();
-    let e = ((b >> 23) & 0xFF) as i32;
-    let m = b & 0x7F_FFFF;
-    let (m, e) = if e == 0 { (m, 1) } else { (m | 0x80_0000, e) };
-    let sh = e - 150 + s;
-    let mag = if sh >= 0 {
-        (m << sh.min(7)) as i32
-    } else if sh > -32 {
-        (m >> (-sh)) as i32
-    } else {
-        0
+    let (neg, m, sh) = decode(c, s);
+    let mag = match sh {
+        0.. => (m << sh.min(7)) as i32,
+        -31..0 => (m >> -sh) as i32,
+        _ => 0,
     };
-    if b >> 31 != 0 { -mag } else { mag }
+    if neg { -mag } else { mag }
 }
 
 /// The largest biased exponent among `c`.
