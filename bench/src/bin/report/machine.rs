@@ -3,7 +3,7 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-/// Firmware figures of one scene: (covered, insns).
+/// Firmware figures of one scene on the float vertex path: (covered, insns).
 pub(super) fn firmware(path: &Path) -> HashMap<(u8, u8), (u64, u64)> {
     let mut out = HashMap::new();
     let Ok(text) = std::fs::read_to_string(path) else {
@@ -26,6 +26,11 @@ pub(super) fn firmware(path: &Path) -> HashMap<(u8, u8), (u64, u64)> {
         ) else {
             continue;
         };
+        // The report's figures are the default (float) vertex path's; the
+        // `*_int` scenes share a filter and mode with them.
+        if s.int {
+            continue;
+        }
         out.insert((s.filter as u8, s.interp as u8), (cov, ins));
     }
     out
