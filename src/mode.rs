@@ -126,8 +126,8 @@ impl DepthMode for NoDepth {
 /// default) or [`IntVertices`] (integers only, for cores without FPU).
 ///
 /// Both are exact functions of their inputs, so each draws the same bits
-/// on every target; they round differently, so their frames differ from
-/// each other in a few edge pixels. [`IntVertices`] is documented with its
+/// on every target; they round differently, so their frames may differ from
+/// each other in a few pixels. [`IntVertices`] is documented with its
 /// bound against exact arithmetic in `docs/accuracy.md`.
 ///
 /// ```
@@ -159,6 +159,12 @@ pub trait VertexPath: Copy + Default {
 /// The vertex stage in `f32`: the transform, the clip tests and the divide
 /// through the FPU where there is one (soft-float calls where there is
 /// not), then snapped to fixed point. The default.
+///
+/// ```
+/// use fixel::mode::FloatVertices;
+/// use fixel::{Cull, DrawOptions, Interp};
+/// assert_eq!(DrawOptions::new(Interp::Span16, Cull::Back).vertices, FloatVertices);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct FloatVertices;
 
@@ -167,6 +173,21 @@ pub struct FloatVertices;
 /// operation), 32 x 32 -> 64-bit products, clipping in integers and one
 /// exact integer reciprocal per vertex. For cores without FPU (Cortex-M0+,
 /// RP2040), where it is several times faster than [`FloatVertices`].
+///
+/// ```
+/// use fixel::mode::IntVertices;
+/// use fixel::pixelcolor::{Rgb565, RgbColor};
+/// use fixel::{Camera, Cull, DrawOptions, Flat, Framebuffer, Interp, MeshBuf, draw};
+/// let cube = MeshBuf::<24, 12>::cube().unwrap();
+/// let mvp = Camera::look_at_perspective([2.0, 2.0, 4.0], [0.0; 3], [0.0, 1.0, 0.0], 60.0, 1.0, 0.5, 20.0)
+///     .unwrap()
+///     .view_projection();
+/// let mut pixels = [Rgb565::BLACK; 64 * 64];
+/// let mut fb = Framebuffer::new(&mut pixels, 64, 64, 64).unwrap();
+/// let opts = DrawOptions::new(Interp::Span16, Cull::Back).with_vertices(IntVertices);
+/// let stats = draw(&mut fb, &cube.mesh().unwrap(), &mvp, &Flat(Rgb565::RED), &opts);
+/// assert!(stats.pixels > 500);
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct IntVertices;
 
