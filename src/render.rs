@@ -364,9 +364,9 @@ fn fan_pieces<S: Shader<N>, const N: usize, I: Interpolation, V: VertexPath, con
 }
 
 /// Sets up and rasterizes one triangle (or one piece of a clipped one)
-/// whose bounds passed.
-/// The weights of the corners are the vertex path's (one call); the rest,
-/// set-up and spans, is one copy for both paths.
+/// whose bounds passed: the corners' perspective weights are the vertex
+/// path's (one call); set-up and spans, in [`set_up_and_draw`], are one
+/// copy for both paths.
 #[inline(always)]
 fn piece<S: Shader<N>, const N: usize, I: Interpolation, V: VertexPath, const DEPTH: bool>(
     fb: &mut Framebuffer<'_, S::Color>,
@@ -380,6 +380,7 @@ fn piece<S: Shader<N>, const N: usize, I: Interpolation, V: VertexPath, const DE
     set_up_and_draw::<S, N, I, DEPTH>(fb, v, w, bounds, shader, interp, stats);
 }
 
+/// Set-up and the spans of one piece with its weights `w`.
 fn set_up_and_draw<S: Shader<N>, const N: usize, I: Interpolation, const DEPTH: bool>(
     fb: &mut Framebuffer<'_, S::Color>,
     v: [&WinVertex<N>; 3],

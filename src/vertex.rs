@@ -179,6 +179,8 @@ fn decode(c: f32, s: i32) -> (bool, u32, i32) {
 
 /// `trunc(c 2^s)` on the bits of `c` (no float operation), for results
 /// under `2^62` in magnitude; larger ones are not produced by the callers.
+/// Unlike [`fmath::floor_fixed`] (0 to 62 fractional bits), the scale is
+/// any power of two: a draw's exponents run from about 2^-100 to 2^186.
 /// Out of line: 16 calls per draw.
 #[inline(never)]
 fn fixed_of(c: f32, s: i32) -> i64 {
@@ -205,7 +207,8 @@ fn fixed32_of(c: f32, s: i32) -> i32 {
     if neg { -mag } else { mag }
 }
 
-/// The largest biased exponent among `c`.
+/// The largest biased exponent among `c` (as `Mesh::new` finds it for
+/// the positions, in the same pass as its finiteness check).
 fn max_exponent(c: impl IntoIterator<Item = f32>) -> i32 {
     c.into_iter()
         .fold(0, |m, c| m.max(((c.to_bits() >> 23) & 0xFF) as i32))
