@@ -16,7 +16,7 @@
 //! bits, so bands equal the full frame.
 
 use crate::formats::{
-    ATTR_BITS, ATTR_ONE, BARY_BITS, Bary, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS,
+    ATTR_BITS, ATTR_ONE, BARY_BITS, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS,
     PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz, clz64, mul_ii, mul_iu, mul_wrapping,
     recip_norm, shr_low32, shr_low32_short,
 };
@@ -179,9 +179,11 @@ pub(crate) fn bounds_unchecked(
     })
 }
 
-/// A barycentric numerator `B(px, py) = a px + b py + c` over pixel
-/// indices: exact integer cross products of the pixel centre with the
-/// attribute triangle's edges, in (2^-16 px)^2. Stepping it is exact.
+/// An integer plane `F(px, py) = a px + b py + c` over pixel indices, in
+/// wrapping arithmetic: a barycentric numerator (the exact cross product of
+/// the pixel centre with an edge of the attribute triangle, in
+/// (2^-16 px)^2), or one of the planes built from them. Stepping it is
+/// exact, and gives the same value as evaluating it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct BaryFn {
     /// Change per pixel to the right.
@@ -193,7 +195,7 @@ pub struct BaryFn {
 }
 
 impl BaryFn {
-    /// The function times `2^k`.
+    /// The function times `2^k` (wrapping).
     fn scaled(self, k: u32) -> BaryFn {
         BaryFn {
             a: self.a << k,
@@ -202,38 +204,85 @@ impl BaryFn {
         }
     }
 
+    /// Each coefficient over `2^k`, rounded down: `floor(F / 2^k)` exactly
+    /// while `k <= 16` (a barycentric numerator's `a` and `b` are
+    /// multiples of 2^16).
+    fn floor_shr(self, k: u32) -> BaryFn {
+        BaryFn {
+            a: self.a >> k,
+            b: self.b >> k,
+            c: self.c >> k,
+        }
+    }
+
+    /// `w F`, wrapping.
+    fn times(self, w: i32) -> BaryFn {
+        BaryFn {
+            a: mul_wrapping(self.a, w),
+            b: mul_wrapping(self.b, w),
+            c: mul_wrapping(self.c, w),
+        }
+    }
+
+    /// `F + G`, wrapping.
+    fn plus(self, g: BaryFn) -> BaryFn {
+        BaryFn {
+            a: self.a.wrapping_add(g.a),
+            b: self.b.wrapping_add(g.b),
+            c: self.c.wrapping_add(g.c),
+        }
+    }
+
     /// The value at the centre of pixel `(px, py)` (wrapping: exact whenever
     /// the result is in range, as it is near the triangle).
     #[inline(always)]
     pub fn at(&self, px: i32, py: i32) -> i64 {
-        self.a
-            .wrapping_mul(i64::from(px))
-            .wrapping_add(self.b.wrapping_mul(i64::from(py)))
+        mul_wrapping(self.a, px)
+            .wrapping_add(mul_wrapping(self.b, py))
             .wrapping_add(self.c)
     }
 }
 
-/// The barycentric numerators of corners 1 and 2 at one pixel.
-pub type Bary2 = [i64; 2];
+/// The perspective planes `P_1`, `P_2`, `Q` at one pixel (see [`Triangle`]).
+pub type Planes = [i64; 3];
 
 /// `p + d`, wrapping (exact whenever the result is near the triangle).
 #[inline(always)]
-pub fn bary_add(p: Bary2, d: Bary2) -> Bary2 {
-    [p[0].wrapping_add(d[0]), p[1].wrapping_add(d[1])]
+pub fn planes_add(p: Planes, d: Planes) -> Planes {
+    [
+        p[0].wrapping_add(d[0]),
+        p[1].wrapping_add(d[1]),
+        p[2].wrapping_add(d[2]),
+    ]
 }
+
+/// Bit length of the doubled area `D'` the perspective planes are built
+/// on: `D'` in `[2^36, 2^37)`, so that `1/h` (24 bits) times a barycentric
+/// numerator stays under 2^62 near the triangle.
+const AREA_BITS: u32 = 37;
+
+/// Fractional bits of the depth plane below [`DepthFine`]: those of an
+/// [`AttrCoord`](crate::formats::AttrCoord), so that its change per pixel
+/// is the depth step exactly, shifted.
+const Z_PLANE_BITS: u32 = ATTR_BITS;
 
 /// A triangle ready for the span stage.
 ///
 /// Coverage comes from the snapped corners ([`Edge`]); attributes from the
-/// unsnapped ones, as barycentric weights: at a pixel, `B_1` and `B_2` (exact
-/// integers, [`BaryFn`]) over the doubled area `D` give the screen-space
-/// weights `b_1, b_2` of corners 1 and 2, and `b_0 = 1 - b_1 - b_2`. Depth is
-/// screen-linear, `z = z_0 + b_1 (z_1 - z_0) + b_2 (z_2 - z_0)`; a varying is
-/// the notes' perspective-correct mean (11.4)
-/// `a = sum_k b_k w_k a_k / sum_k b_k w_k` with `w_k = 1/h_k`. A pixel the
-/// snap adds just outside the unsnapped edges gets the same formula's
-/// extension, clamped to the corners' range: no varying leaves its
-/// triangle's range, thin triangles included.
+/// unsnapped ones, through exact integer barycentric numerators `B_k`
+/// ([`BaryFn`]) over the doubled area `D`: `b_k = B_k / D`. Depth is
+/// screen-linear, `z = z_0 + b_1 (z_1 - z_0) + b_2 (z_2 - z_0)`, a plane
+/// with rounded gradients; a varying is the notes' perspective-correct
+/// mean (11.4) `a = sum_k b_k w_k a_k / sum_k b_k w_k` with `w_k = 1/h_k`.
+/// Its numerator and denominator are planes too: with `B_k` scaled so
+/// that the area `D'` has [`AREA_BITS`] bits, `P_k = w_k B_k` (`k` = 1, 2)
+/// and `Q = w_0 D' + (w_1 - w_0) B_1 + (w_2 - w_0) B_2` are exact integer
+/// planes, stepped exactly, and at a pixel
+/// `a = a_0 + (P_1 (a_1 - a_0) + P_2 (a_2 - a_0)) / Q`: one reciprocal
+/// and two 32-bit products per varying ([`Triangle::resolve`]).
+/// A pixel the snap adds just outside the unsnapped edges gets the same
+/// formula's extension, clamped to the corners' range: no varying leaves
+/// its triangle's range, thin triangles included.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Triangle<const N: usize> {
     /// Edge functions; edge `k` is opposite corner `k`.
@@ -242,21 +291,12 @@ pub struct Triangle<const N: usize> {
     pub rows: (i32, i32),
     /// First and last pixel column of the bounding box, inside the screen.
     pub cols: (i32, i32),
-    /// `B_1`, `B_2`.
-    pub bary: [BaryFn; 2],
-    /// 1 when `D >= 2^61` (the high word of `B_k` is shifted once more).
-    extra: u32,
-    /// `[-D'/2, 3 D'/2)`: the high words of `B_k` are clamped to it, weights
-    /// within `[-1/2, 3/2)` whatever the pixel.
-    b_range: (i32, i32),
-    /// `1 / D'`, `D' = D >> (32 + extra)` in `[2^28, 2^29)`, normalised.
-    inv_area: Recip,
-    /// `1/h` of each corner over the largest, 0.24 (all one when affine).
-    w: [PerspWeight; 3],
-    /// Depth at corner 0 (16.16, half a `u16` unit added for rounding) and
-    /// the differences of corners 1, 2 from it (16.8).
-    z0: i64,
-    dz: [i32; 2],
+    /// `P_1`, `P_2`, `Q`.
+    pub planes: [BaryFn; 3],
+    /// Depth in 2^-16 [`DepthFine`] units, half a `u16` unit added for
+    /// rounding; its change per pixel to the right is exactly
+    /// [`dz_dx`](Self::dz_dx).
+    pub zplane: BaryFn,
     /// Varyings at corner 0 and the differences of corners 1, 2 from it.
     var0: [i32; N],
     dvar: [[i32; N]; 2],
@@ -407,21 +447,31 @@ pub(crate) fn setup_unchecked<const N: usize>(
         d = snapped_area;
     }
     // B_1 = (P - P0) x (P2 - P0), B_2 = (P1 - P0) x (P - P0).
-    let b1 = bary_fn(p[0], p[2], false);
-    let b2 = bary_fn(p[0], p[1], true);
-    // B_k, D scaled up (exactly) so that D is in [2^60, 2^62): the high
-    // word of B_k (shifted once more when D >= 2^61) is then B_k over a
-    // 29-bit D' = D >> (32 + extra), with no 64-bit shift per pixel.
+    let f1 = bary_fn(p[0], p[2], false);
+    let f2 = bary_fn(p[0], p[1], true);
+    // The perspective planes: B_k, D scaled so that D' has AREA_BITS bits
+    // (up exactly; down rounding each coefficient down, exact for the
+    // areas of triangles under about 2^20 px^2), then P_k = w_k B_k and
+    // Q = w_0 D' + (w_1 - w_0) B_1 + (w_2 - w_0) B_2: under 2^62 near the
+    // triangle (each b_k w_k <= 1 there), so their wrapping coefficients
+    // give exact values wherever a pixel is drawn.
     let bits = 64 - clz64(d as u64);
-    let up = 61u32.saturating_sub(bits);
-    let extra = bits.saturating_sub(61);
-    // (The scaled coefficients may wrap on slivers; values near the
-    // triangle, taken in wrapping arithmetic, stay exact.)
-    let (f1, f2) = (b1, b2);
-    let (b1, b2, d) = (b1.scaled(up), b2.scaled(up), d << up);
-    let d_small = (d >> (32 + extra)) as i32; // in [2^28, 2^29)
-    let inv_area = Recip::new32(d_small as u32);
-    let b_range = (-(d_small / 2), 3 * (d_small / 2) - 1);
+    let (g1, g2, dp) = if bits <= AREA_BITS {
+        let up = AREA_BITS - bits;
+        (f1.scaled(up), f2.scaled(up), d << up)
+    } else {
+        let down = bits - AREA_BITS;
+        (f1.floor_shr(down), f2.floor_shr(down), d >> down)
+    };
+    let w = w.map(|w| w as i32); // 1..=2^24
+    let unit = BaryFn { a: 0, b: 0, c: dp };
+    let planes = [
+        g1.times(w[1]),
+        g2.times(w[2]),
+        (g1.times(w[1] - w[0]))
+            .plus(g2.times(w[2] - w[0]))
+            .plus(unit.times(w[0])),
+    ];
     let mut dvar = [[0i32; N]; 2];
     let mut vbits = [0u32; N];
     let (mut lo, mut hi) = (v0.var, v0.var);
@@ -437,23 +487,35 @@ pub(crate) fn setup_unchecked<const N: usize>(
         lo[k] = v0.var[k].min(v1.var[k]).min(v2.var[k]);
         hi[k] = v0.var[k].max(v1.var[k]).max(v2.var[k]);
     }
-    let half_unit = 1i64 << (DEPTH_FINE_BITS - 1);
+    // Depth's gradients through one reciprocal of the area: D scaled into
+    // [2^60, 2^62) (up exactly, or its top 29 bits), D' = D >> (32 + extra).
+    let up = 61u32.saturating_sub(bits);
+    let extra = bits.saturating_sub(61);
+    let d_small = ((d << up) >> (32 + extra)) as u32; // in [2^28, 2^29)
+    let inv_area = Recip::new32(d_small);
     let zk = DEPTH_FINE_BITS - DEPTH_FRAC_BITS;
     let dz = [v1.z - v0.z, v2.z - v0.z];
     // a_k 2^up mant >> (shift + 32 + extra - 30): the 2^up folded into the shift.
     let rs = (inv_area.shift + 32 + extra - BARY_BITS) as i32 - up as i32;
-    let dz_dx = depth_step([&f1, &f2], dz, inv_area.mant, rs, false);
+    let dz_dx = depth_step([f1.a, f2.a], dz, inv_area.mant, rs, false);
+    let dz_dy = depth_step([f1.b, f2.b], dz, inv_area.mant, rs, false);
+    // From corner 0 (its depth, half a u16 unit for rounding), by the
+    // gradients times the distance of each pixel centre from the corner.
+    let half = ATTR_ONE / 2; // |p| < 2^30: the differences fit an i32
+    let z0 = ((i64::from(v0.z) << zk) + (1i64 << (DEPTH_FINE_BITS - 1))) << Z_PLANE_BITS;
+    let zplane = BaryFn {
+        a: i64::from(dz_dx) << Z_PLANE_BITS,
+        b: i64::from(dz_dy) << Z_PLANE_BITS,
+        c: z0
+            .wrapping_add(mul_ii(dz_dx, half - p[0].0))
+            .wrapping_add(mul_ii(dz_dy, half - p[0].1)),
+    };
     Triangle {
         edges,
         rows,
         cols,
-        bary: [b1, b2],
-        extra,
-        b_range,
-        inv_area,
-        w,
-        z0: (i64::from(v0.z) << zk) + half_unit,
-        dz,
+        planes,
+        zplane,
         var0: v0.var,
         dvar,
         bits: vbits,
@@ -463,22 +525,22 @@ pub(crate) fn setup_unchecked<const N: usize>(
     }
 }
 
-/// Depth's change per pixel to the right in [`DepthFine`] units:
-/// `sum_k dz_k a_k / D` (`a_k` the change of `B_k` per pixel) in 2^-30
+/// Depth's change per pixel to the right (or down) in [`DepthFine`] units:
+/// `sum_k dz_k f_k / D` (`f_k` the change of `B_k` per pixel that way) in 2^-30
 /// through the reciprocal of `D'` (no division), `(a_k mant) >> rs` with
 /// `rs` folding in `D`'s scaling. Large only on slivers (whose rows are a
 /// pixel or two), where it saturates. `wide` forces the 128-bit path (the
 /// tests check that both give the same value).
 #[inline(always)]
-pub(crate) fn depth_step(f: [&BaryFn; 2], dz: [i32; 2], mant: u32, rs: i32, wide: bool) -> i32 {
+pub(crate) fn depth_step(f: [i64; 2], dz: [i32; 2], mant: u32, rs: i32, wide: bool) -> i32 {
     let zk = DEPTH_FINE_BITS - DEPTH_FRAC_BITS;
     // The common case in 64 bits, with the same values: a_k = e_k 2^16 (e_k
     // an i32), so a_k mant >> rs = e_k mant >> (rs - 16); with |s_k| < 2^38
     // each dz_k s_k (|dz_k| < 2^24) fits an i64. (No 128-bit product, which
     // is a dozen library calls on ARMv6-M.)
-    let narrow = |f: &BaryFn| -> Option<i64> {
+    let narrow = |f: i64| -> Option<i64> {
         let rs16 = u32::try_from(rs - ATTR_BITS as i32).ok()?;
-        let e = i32::try_from(f.a >> ATTR_BITS).ok()?;
+        let e = i32::try_from(f >> ATTR_BITS).ok()?;
         let s = mul_iu(e, mant) >> rs16.min(63);
         (s.unsigned_abs() < 1 << 38).then_some(s)
     };
@@ -489,8 +551,8 @@ pub(crate) fn depth_step(f: [&BaryFn; 2], dz: [i32; 2], mant: u32, rs: i32, wide
         let t = (mul_wrapping(s1, dz[0]) >> BARY_BITS) + (mul_wrapping(s2, dz[1]) >> BARY_BITS);
         return (t << zk).clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32;
     }
-    let step = |f: &BaryFn| {
-        let p = i128::from(f.a) * i128::from(mant);
+    let step = |f: i64| {
+        let p = i128::from(f) * i128::from(mant);
         if rs >= 0 {
             p >> rs.min(127)
         } else {
@@ -503,72 +565,57 @@ pub(crate) fn depth_step(f: [&BaryFn; 2], dz: [i32; 2], mant: u32, rs: i32, wide
 }
 
 impl<const N: usize> Triangle<N> {
-    /// `B_1`, `B_2` at the centre of pixel `(px, py)`.
+    /// `P_1`, `P_2`, `Q` at the centre of pixel `(px, py)`.
     #[inline(always)]
-    pub fn bary_at(&self, px: i32, py: i32) -> Bary2 {
-        [self.bary[0].at(px, py), self.bary[1].at(px, py)]
+    pub fn planes_at(&self, px: i32, py: i32) -> Planes {
+        self.planes.map(|f| f.at(px, py))
     }
 
-    /// The change of `B_1`, `B_2` over `n` pixels to the right.
+    /// The change of `P_1`, `P_2`, `Q` over `n` pixels to the right.
     #[inline(always)]
-    pub fn bary_step(&self, n: i32) -> Bary2 {
-        [
-            mul_wrapping(self.bary[0].a, n),
-            mul_wrapping(self.bary[1].a, n),
-        ]
+    pub fn planes_step(&self, n: i32) -> Planes {
+        self.planes.map(|f| mul_wrapping(f.a, n))
     }
 
-    /// Varyings and depth from the barycentric numerators at a pixel: 32 x 32
-    /// bit products, shifts by constants but for the divide's normalisation.
+    /// Depth at the centre of pixel `(px, py)`, half a `u16` unit added
+    /// (under 2^32 near the triangle; not below 0 just beyond it).
     #[inline(always)]
-    pub fn resolve(&self, bary: &Bary2) -> Sample<N> {
-        const ONE: i32 = 1 << BARY_BITS;
-        // b_k = B_k / D in 2^-30: the high word of B_k over D' (whose
-        // reciprocal is `mant / 2^60`), clamped to [-1/2, 3/2] beyond the
-        // triangle, where no pixel is drawn.
-        let half_mant = self.inv_area.mant >> 1;
-        let (lo, hi) = self.b_range;
-        let weight = |b: i64| {
-            // max, min: `clamp` has a panic path (lo < hi by construction).
-            let b = ((b >> 32) as i32 >> self.extra).max(lo).min(hi);
-            (mul_iu(b, half_mant) >> (BARY_BITS - 1)) as i32
-        };
-        let (b1, b2): (Bary, Bary) = (weight(bary[0]), weight(bary[1]));
-        let zk = DEPTH_FINE_BITS - DEPTH_FRAC_BITS;
-        let zs = mul_ii(self.dz[0], b1) + mul_ii(self.dz[1], b2);
-        // Under 2^32 near the triangle; not below 0 just beyond it.
-        let z = (self.z0 + (zs >> (BARY_BITS - zk))).max(0) as u32;
+    pub fn z_at(&self, px: i32, py: i32) -> DepthFine {
+        z_of(self.zplane.at(px, py))
+    }
+
+    /// Varyings at a pixel where the planes are `p`, with depth `z`: one
+    /// normalisation, one reciprocal and, per varying, two 32 x 32-bit
+    /// products and one more for the quotient.
+    #[inline(always)]
+    pub fn resolve(&self, p: &Planes, z: DepthFine) -> Sample<N> {
         let mut var = self.var0;
         if N > 0 {
-            // Weights times 1/h (0.24): |lam w| < 2^55, so each fits an i32.
-            // (w <= 2^24: a signed product, one `smull`.)
-            let pw = |lam: i32, w: u32| (mul_ii(lam, w as i32) >> PERSP_BITS) as i32;
-            // (Wraps only far beyond the triangle, where no pixel is drawn.)
-            let p0 = pw(ONE.wrapping_sub(b1).wrapping_sub(b2), self.w[0]);
-            let p1 = pw(b1, self.w[1]);
-            let p2 = pw(b2, self.w[2]);
-            // In (0, 2^30] on the triangle and near it (the weights sum to
-            // one there); wrapping, and at least 1, beyond.
-            let den = p0.wrapping_add(p1).wrapping_add(p2).max(1) as u32;
-            let l = clz(den);
-            // 2^62 / (den 2^l), in [2^30, 2^31]: fits a signed 32 x 32 product.
-            let r = recip_norm(den << l) >> 1;
+            // Q, P_1, P_2 shifted alike so that Q's top bit is bit 29: Q is
+            // in [2^36, 2^62) on the triangle (D' >= 2^36, each w_k >= 1),
+            // so the shift is in 7..=31, and |P_1| + |P_2| <= Q there. The
+            // den's bits 29 and 30 are forced (a no-op on the triangle;
+            // beyond, where a clamped value is drawn, they keep every
+            // range below).
+            let s = 34u32.wrapping_sub(clz64(p[2] as u64)) & 31;
+            let den = (shr_low32_short(p[2], s) as u32 & ((1 << 30) - 1)) | 1 << 29;
+            let (p1, p2) = (shr_low32_short(p[0], s), shr_low32_short(p[1], s));
+            // 2^62 / (4 den), in (2^30, 2^31]: fits a signed 32 x 32 product.
+            let r = recip_norm(den << 2) >> 1;
             for k in 0..N {
                 // |num| < den 2^bits on the triangle: 31 bits of it are kept
                 // (beyond the triangle the value wraps; the clamp below
                 // keeps it in range).
                 let num = mul_ii(p1, self.dvar[0][k]).wrapping_add(mul_ii(p2, self.dvar[1][k]));
                 let bits = self.bits[k];
-                let q = if l <= bits + 2 && bits <= 28 {
-                    // The common case, as below with t = bits + 2 - l < 31
-                    // and a total shift 60 - bits >= 32: the product's
-                    // high word, shifted (`shr_low32` of the same values).
-                    let t = bits + 2 - l;
-                    let n = shr_low32_short(num, t);
+                // num / den = num r / 2^60.
+                let q = if bits <= 28 {
+                    // The common case: the product's high word, shifted
+                    // (`shr_low32` of the same values).
+                    let n = shr_low32_short(num, bits);
                     ((mul_ii(n, r as i32) >> 32) as i32) >> (28 - bits)
                 } else {
-                    let t = (bits + 2).saturating_sub(l);
-                    shr_low32(mul_iu(shr_low32(num, t), r), 62 - t - l)
+                    shr_low32(mul_iu(shr_low32(num, bits), r), 60 - bits)
                 };
                 // The clamp to the corners' range only acts beyond the
                 // triangle's unsnapped edges (pixels the snap adds); max and
@@ -584,6 +631,13 @@ impl<const N: usize> Triangle<N> {
     /// Varyings and depth at the centre of pixel `(px, py)`.
     #[inline]
     pub fn sample(&self, px: i32, py: i32) -> Sample<N> {
-        self.resolve(&self.bary_at(px, py))
+        self.resolve(&self.planes_at(px, py), self.z_at(px, py))
     }
+}
+
+/// The depth plane's value in [`DepthFine`] units (wrapping beyond the
+/// triangle, not below 0).
+#[inline(always)]
+pub fn z_of(v: i64) -> DepthFine {
+    (v >> Z_PLANE_BITS).max(0) as u32
 }

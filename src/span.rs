@@ -9,9 +9,11 @@
 //! Every value depends only on the pixel and the triangle, never on where a
 //! band starts, so bands put together equal the full frame bit for bit.
 
-use crate::formats::{DEPTH_FINE_BITS, Step, mul_iu, mul_wrapping, step_from_fixed};
+use crate::formats::{
+    DEPTH_FINE_BITS, DepthFine, Step, mul_iu, mul_wrapping_short, step_from_fixed,
+};
 use crate::mode::Interpolation;
-use crate::setup::{Bary2, BaryFn, Edge, Sample, Triangle, bary_add};
+use crate::setup::{BaryFn, Edge, Planes, Sample, Triangle, planes_add, z_of};
 use crate::{Framebuffer, Shader};
 
 /// How attributes are interpolated along a row.
@@ -215,6 +217,9 @@ pub fn rows<const N: usize>(
     })
 }
 
+// Pixel offsets within the screen fit an i16 (the row walk's plane moves).
+const _: () = assert!(crate::target::MAX_SCREEN <= 1 << 15);
+
 /// Walks the rows of `tri` that lie in the band.
 pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpolation>(
     fb: &mut Framebuffer<'_, S::Color>,
@@ -225,22 +230,36 @@ pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpo
     let y0 = fb.y0() as i32;
     let y1 = y0 + fb.rows() as i32 - 1;
     let mut written = 0;
-    // Barycentric numerators at the first pixel of the previous row drawn.
-    let mut at: Option<(i32, i32, Bary2)> = None;
+    // The planes and depth at the first pixel of the previous row drawn.
+    let mut at: Option<(i32, i32, Planes, i64)> = None;
     for (py, xl, xr) in rows(tri, y0, y1) {
-        let start = match at {
+        let (start, zv) = match at {
             // `py - py0` rows down and `xl - px0` pixels across: exact steps.
-            Some((px0, py0, p)) => {
-                let (dx, dy) = (xl - px0, py - py0);
+            // (Both offsets within the screen, under MAX_SCREEN = 2^12: 16-bit
+            // factors.)
+            Some((px0, py0, p, z)) => {
+                let (dx, dy) = ((xl - px0) as i16, (py - py0) as i16);
                 let mv = |v: i64, f: &BaryFn| {
-                    v.wrapping_add(mul_wrapping(f.a, dx))
-                        .wrapping_add(mul_wrapping(f.b, dy))
+                    v.wrapping_add(mul_wrapping_short(f.a, dx))
+                        .wrapping_add(mul_wrapping_short(f.b, dy))
                 };
-                [mv(p[0], &tri.bary[0]), mv(p[1], &tri.bary[1])]
+                let p = if N > 0 {
+                    [
+                        mv(p[0], &tri.planes[0]),
+                        mv(p[1], &tri.planes[1]),
+                        mv(p[2], &tri.planes[2]),
+                    ]
+                } else {
+                    p
+                };
+                (p, mv(z, &tri.zplane))
             }
-            None => tri.bary_at(xl, py),
+            None => (
+                if N > 0 { tri.planes_at(xl, py) } else { [0; 3] },
+                tri.zplane.at(xl, py),
+            ),
         };
-        at = Some((xl, py, start));
+        at = Some((xl, py, start, zv));
         let Some((row, depth)) = fb.row_mut((py - y0) as usize) else {
             continue;
         };
@@ -252,7 +271,8 @@ pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpo
             Some(d) if DEPTH => d.get_mut(a..b).unwrap_or_default(),
             _ => &mut [],
         };
-        written += draw_row::<S, N, DEPTH, I>(tri, shader, interp, &start, pixels, depth);
+        let z = z_of(zv);
+        written += draw_row::<S, N, DEPTH, I>(tri, shader, interp, &start, z, pixels, depth);
     }
     written
 }
@@ -284,14 +304,15 @@ fn step(a: i32, b: i32, shift: u32, n: usize) -> Step {
 }
 
 /// Draws the span of `pixels` / `depth` (slices of exactly that span), whose
-/// first pixel has barycentric numerators `start`. Returns the number of
-/// pixels rasterized (before the depth test): the span's length.
+/// first pixel has perspective planes `start` and depth `z`. Returns the
+/// number of pixels rasterized (before the depth test): the span's length.
 #[inline]
 pub fn draw_row<S, const N: usize, const DEPTH: bool, I: Interpolation>(
     tri: &Triangle<N>,
     shader: &S,
     interp: I,
-    start: &Bary2,
+    start: &Planes,
+    z: DepthFine,
     pixels: &mut [S::Color],
     depth: &mut [u16],
 ) -> u32
@@ -300,15 +321,15 @@ where
 {
     let n = pixels.len() as u32;
     if N == 0 {
-        // No varyings: only depth, which is screen-linear, so one knot per
-        // row and its constant step serve every mode.
-        let a = tri.resolve(start);
+        // No varyings: only depth, which is screen-linear, so the row's
+        // start and its constant step serve every mode.
+        let a = Sample { var: [0; N], z };
         fill::<S, N, DEPTH>(shader, pixels, depth, a, [0; N], tri.dz_dx);
         return n;
     }
     let log2 = match interp.get() {
         Interp::Perspective => {
-            per_pixel::<S, N, DEPTH>(tri, shader, start, pixels, depth);
+            per_pixel::<S, N, DEPTH>(tri, shader, start, z, pixels, depth);
             return n;
         }
         // Screen-linear values are exact at every 32nd pixel and linear
@@ -317,36 +338,39 @@ where
         Interp::Span8 => 3,
         Interp::Span16 => 4,
     };
-    segments::<S, N, DEPTH>(tri, shader, log2, start, pixels, depth);
+    segments::<S, N, DEPTH>(tri, shader, log2, start, z, pixels, depth);
     n
 }
 
-/// Exact perspective at every pixel: the barycentric numerators step right
-/// by exact integer increments and the mean is taken at each pixel.
+/// Exact perspective at every pixel: the planes step right by exact
+/// integer increments and the mean is taken at each pixel; depth steps by
+/// its exact change per pixel.
 #[inline]
 fn per_pixel<S: Shader<N>, const N: usize, const DEPTH: bool>(
     tri: &Triangle<N>,
     shader: &S,
-    start: &Bary2,
+    start: &Planes,
+    z: DepthFine,
     pixels: &mut [S::Color],
     depth: &mut [u16],
 ) {
     let mut p = *start;
-    let d = tri.bary_step(1);
+    let d = tri.planes_step(1);
     if DEPTH {
-        for (px, z) in pixels.iter_mut().zip(depth.iter_mut()) {
-            let s = tri.resolve(&p);
-            let sz = (s.z >> DEPTH_FINE_BITS) as u16;
-            if sz < *z {
-                *z = sz;
-                *px = shader.shade(&s.var);
+        let (mut z, dz) = (z, tri.dz_dx as u32);
+        for (px, zb) in pixels.iter_mut().zip(depth.iter_mut()) {
+            let sz = (z >> DEPTH_FINE_BITS) as u16;
+            if sz < *zb {
+                *zb = sz;
+                *px = shader.shade(&tri.resolve(&p, z).var);
             }
-            p = bary_add(p, d);
+            p = planes_add(p, d);
+            z = z.wrapping_add(dz);
         }
     } else {
         for px in pixels.iter_mut() {
-            *px = shader.shade(&tri.resolve(&p).var);
-            p = bary_add(p, d);
+            *px = shader.shade(&tri.resolve(&p, 0).var);
+            p = planes_add(p, d);
         }
     }
 }
@@ -358,7 +382,8 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
     tri: &Triangle<N>,
     shader: &S,
     log2: u32,
-    start: &Bary2,
+    start: &Planes,
+    z: DepthFine,
     pixels: &mut [S::Color],
     depth: &mut [u16],
 ) {
@@ -368,8 +393,8 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
         // One segment (most rows): its two knots, as the loop below takes
         // them, without the loop's bookkeeping. (Two more copies of the
         // knot: not in builds for size.)
-        let a = tri.resolve(start);
-        let b = tri.resolve(&bary_add(*start, tri.bary_step(len_all as i32 - 1)));
+        let a = tri.resolve(start, z);
+        let b = tri.resolve(&planes_add(*start, tri.planes_step(len_all as i32 - 1)), 0);
         let mut dv = [0; N];
         for k in 0..N {
             dv[k] = step(a.var[k], b.var[k], log2, len_all - 1);
@@ -378,16 +403,18 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
         fill::<S, N, DEPTH>(shader, pixels, dd, a, dv, tri.dz_dx);
         return;
     }
-    let d = tri.bary_step(seg as i32);
+    let d = tri.planes_step(seg as i32);
     // Knot by knot: the row's first pixel, then each segment's end — the
     // next one's first pixel for a whole segment, the row's last pixel for
-    // the last (partial) one. One `resolve` serves them all.
+    // the last (partial) one. One `resolve` serves them all. Depth steps
+    // by its exact change per pixel from the row's start.
+    let dz = tri.dz_dx as u32;
     let mut p = *start;
-    let mut a = Sample { var: [0; N], z: 0 };
+    let mut a = Sample { var: [0; N], z };
     let (mut begin, mut len, mut n) = (0usize, 0usize, 0usize);
     loop {
         // (A one-pixel segment ends where it starts.)
-        let b = if len == 1 { a } else { tri.resolve(&p) };
+        let b = if len == 1 { a } else { tri.resolve(&p, 0) };
         if len > 0 {
             let mut dv = [0; N];
             for k in 0..N {
@@ -407,13 +434,16 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
         if begin >= len_all {
             break;
         }
-        a = b;
+        a = Sample {
+            var: b.var,
+            z: z.wrapping_add(dz.wrapping_mul(begin as u32)),
+        };
         len = seg.min(len_all - begin);
         if begin + seg < len_all {
-            p = bary_add(p, d);
+            p = planes_add(p, d);
             n = 0;
         } else {
-            p = bary_add(p, tri.bary_step(len as i32 - 1));
+            p = planes_add(p, tri.planes_step(len as i32 - 1));
             n = len - 1;
         }
     }

@@ -277,8 +277,8 @@ fn depth_step_in_64_bits_equals_the_128_bit_one() {
         ];
         let mant = (r.next() as u32) | 1 << 31;
         let rs = (r.next() % 72) as i32 - 6;
-        let wide = depth_step([&f[0], &f[1]], dz, mant, rs, true);
-        let fast = depth_step([&f[0], &f[1]], dz, mant, rs, false);
+        let wide = depth_step([f[0].a, f[1].a], dz, mant, rs, true);
+        let fast = depth_step([f[0].a, f[1].a], dz, mant, rs, false);
         assert_eq!(fast, wide, "{f:?} {dz:?} {mant:#x} {rs}");
         // Whether the 64-bit path took it (|e mant >> (rs - 16)| < 2^38 for both).
         let small = |f: &BaryFn| {
