@@ -17,8 +17,8 @@
 
 use crate::formats::{
     ATTR_BITS, ATTR_ONE, BARY_BITS, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS,
-    PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz, clz64, mul_ii, mul_iu, mul_wrapping,
-    recip_norm, shr_low32, shr_low32_short,
+    PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz64, mul_ii, mul_iu, mul_wrapping,
+    recip_norm, shr_low32_short,
 };
 use crate::mode::{FloatVertices, VertexPath};
 use crate::vertex::{Viewport, WinVertex};
@@ -233,6 +233,15 @@ impl BaryFn {
         }
     }
 
+    /// `F - G`, wrapping.
+    fn minus(self, g: BaryFn) -> BaryFn {
+        BaryFn {
+            a: self.a.wrapping_sub(g.a),
+            b: self.b.wrapping_sub(g.b),
+            c: self.c.wrapping_sub(g.c),
+        }
+    }
+
     /// The value at the centre of pixel `(px, py)` (wrapping: exact whenever
     /// the result is in range, as it is near the triangle).
     #[inline(always)]
@@ -300,8 +309,6 @@ pub struct Triangle<const N: usize> {
     /// Varyings at corner 0 and the differences of corners 1, 2 from it.
     var0: [i32; N],
     dvar: [[i32; N]; 2],
-    /// Per varying, the bit length of the largest corner difference.
-    bits: [u32; N],
     /// Per varying, the corners' range.
     lo: [i32; N],
     hi: [i32; N],
@@ -338,12 +345,6 @@ fn bary_fn(p0: (i32, i32), p2: (i32, i32), neg: bool) -> BaryFn {
         b: i64::from(ex.wrapping_neg()) << ATTR_BITS, // |ex| < 2^31: exact
         c: mul_ii(half - p0.0, ey) - mul_ii(half - p0.1, ex),
     }
-}
-
-/// `(v f) >> 30` in `i128`: per-triangle steps of weights, which may be
-/// large on slivers.
-fn mul_bary(v: i64, f: i128) -> i128 {
-    (i128::from(v) * f) >> BARY_BITS
 }
 
 /// Sets up one triangle. `v` in the order the mesh gives it; `perspective`
@@ -465,15 +466,11 @@ pub(crate) fn setup_unchecked<const N: usize>(
     };
     let w = w.map(|w| w as i32); // 1..=2^24
     let unit = BaryFn { a: 0, b: 0, c: dp };
-    let planes = [
-        g1.times(w[1]),
-        g2.times(w[2]),
-        (g1.times(w[1] - w[0]))
-            .plus(g2.times(w[2] - w[0]))
-            .plus(unit.times(w[0])),
-    ];
+    let (p1, p2) = (g1.times(w[1]), g2.times(w[2]));
+    // B_0 = D' - B_1 - B_2, so Q = w_0 B_0 + P_1 + P_2.
+    let g0 = unit.minus(g1).minus(g2);
+    let planes = [p1, p2, g0.times(w[0]).plus(p1).plus(p2)];
     let mut dvar = [[0i32; N]; 2];
-    let mut vbits = [0u32; N];
     let (mut lo, mut hi) = (v0.var, v0.var);
     for k in 0..N {
         let d1 = i64::from(v1.var[k]) - i64::from(v0.var[k]);
@@ -483,7 +480,6 @@ pub(crate) fn setup_unchecked<const N: usize>(
         let sat = |d: i64| d.clamp(i64::from(i32::MIN) + 1, i64::from(i32::MAX)) as i32;
         dvar[0][k] = sat(d1);
         dvar[1][k] = sat(d2);
-        vbits[k] = 32 - clz(dvar[0][k].unsigned_abs() | dvar[1][k].unsigned_abs());
         lo[k] = v0.var[k].min(v1.var[k]).min(v2.var[k]);
         hi[k] = v0.var[k].max(v1.var[k]).max(v2.var[k]);
     }
@@ -497,8 +493,8 @@ pub(crate) fn setup_unchecked<const N: usize>(
     let dz = [v1.z - v0.z, v2.z - v0.z];
     // a_k 2^up mant >> (shift + 32 + extra - 30): the 2^up folded into the shift.
     let rs = (inv_area.shift + 32 + extra - BARY_BITS) as i32 - up as i32;
-    let dz_dx = depth_step([f1.a, f2.a], dz, inv_area.mant, rs, false);
-    let dz_dy = depth_step([f1.b, f2.b], dz, inv_area.mant, rs, false);
+    let dz_dx = depth_step([f1.a, f2.a], dz, inv_area.mant, rs);
+    let dz_dy = depth_step([f1.b, f2.b], dz, inv_area.mant, rs);
     // From corner 0 (its depth, half a u16 unit for rounding), by the
     // gradients times the distance of each pixel centre from the corner.
     let half = ATTR_ONE / 2; // |p| < 2^30: the differences fit an i32
@@ -518,7 +514,6 @@ pub(crate) fn setup_unchecked<const N: usize>(
         zplane,
         var0: v0.var,
         dvar,
-        bits: vbits,
         lo,
         hi,
         dz_dx,
@@ -527,41 +522,36 @@ pub(crate) fn setup_unchecked<const N: usize>(
 
 /// Depth's change per pixel to the right (or down) in [`DepthFine`] units:
 /// `sum_k dz_k f_k / D` (`f_k` the change of `B_k` per pixel that way) in 2^-30
-/// through the reciprocal of `D'` (no division), `(a_k mant) >> rs` with
-/// `rs` folding in `D`'s scaling. Large only on slivers (whose rows are a
-/// pixel or two), where it saturates. `wide` forces the 128-bit path (the
-/// tests check that both give the same value).
-#[inline(always)]
-pub(crate) fn depth_step(f: [i64; 2], dz: [i32; 2], mant: u32, rs: i32, wide: bool) -> i32 {
+/// through the reciprocal of `D'` (no division), `(f_k mant) >> rs` with
+/// `rs` folding in `D`'s scaling, each term rounded down. Large only on
+/// slivers (whose rows are a pixel or two), where it saturates.
+///
+/// In 64 bits, exactly: `f_k = e_k 2^16` (`e_k` an `i32`, a barycentric
+/// numerator's change), so `s_k = (e_k mant) >> (rs - 16)` is an exact
+/// `i64`, and `dz_k s_k / 2^30` is taken from `s_k`'s halves (|dz_k| <
+/// 2^24, a `u16` depth difference in 16.8). `rs >= 16` because the
+/// attribute triangle's doubled area `D` is at least 2^15 (in
+/// (2^-16 px)^2); a smaller `rs` is taken as 16. (The tests compare it
+/// with the same sum in 128-bit arithmetic.)
+// (Twice per triangle: one copy when fixel is built for size.)
+#[cfg_attr(fixel_small, inline(never))]
+#[cfg_attr(not(fixel_small), inline(always))]
+pub(crate) fn depth_step(f: [i64; 2], dz: [i32; 2], mant: u32, rs: i32) -> i32 {
     let zk = DEPTH_FINE_BITS - DEPTH_FRAC_BITS;
-    // The common case in 64 bits, with the same values: a_k = e_k 2^16 (e_k
-    // an i32), so a_k mant >> rs = e_k mant >> (rs - 16); with |s_k| < 2^38
-    // each dz_k s_k (|dz_k| < 2^24) fits an i64. (No 128-bit product, which
-    // is a dozen library calls on ARMv6-M.)
-    let narrow = |f: i64| -> Option<i64> {
-        let rs16 = u32::try_from(rs - ATTR_BITS as i32).ok()?;
-        let e = i32::try_from(f >> ATTR_BITS).ok()?;
-        let s = mul_iu(e, mant) >> rs16.min(63);
-        (s.unsigned_abs() < 1 << 38).then_some(s)
+    let sh = (rs - ATTR_BITS as i32).clamp(0, 63) as u32;
+    let term = |f: i64, dz: i32| {
+        let s = mul_iu((f >> ATTR_BITS) as i32, mant) >> sh;
+        // floor(dz s / 2^30) = 4 dz hi + floor(dz lo / 2^30) for
+        // s = hi 2^32 + lo: under 2^58 in magnitude (wrapping only beyond
+        // the depth range).
+        let (lo, hi) = (s as u32, (s >> 32) as i32);
+        mul_ii(dz, hi)
+            .wrapping_mul(4)
+            .wrapping_add(mul_iu(dz, lo) >> BARY_BITS)
     };
-    if !wide
-        && dz.iter().all(|d| d.unsigned_abs() < 1 << 24)
-        && let (Some(s1), Some(s2)) = (narrow(f[0]), narrow(f[1]))
-    {
-        let t = (mul_wrapping(s1, dz[0]) >> BARY_BITS) + (mul_wrapping(s2, dz[1]) >> BARY_BITS);
-        return (t << zk).clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32;
-    }
-    let step = |f: i64| {
-        let p = i128::from(f) * i128::from(mant);
-        if rs >= 0 {
-            p >> rs.min(127)
-        } else {
-            (p << (-rs).min(40)).clamp(-(1 << 100), 1 << 100)
-        }
-    };
-    let (s1, s2) = (step(f[0]), step(f[1]));
-    ((mul_bary(dz[0].into(), s1) + mul_bary(dz[1].into(), s2)) << zk)
-        .clamp(i128::from(i32::MIN), i128::from(i32::MAX)) as i32
+    let t = term(f[0], dz[0]).wrapping_add(term(f[1], dz[1]));
+    // Clamped before the shift (a value beyond 2^40 saturates either way).
+    (t.clamp(-(1 << 40), 1 << 40) << zk).clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
 }
 
 impl<const N: usize> Triangle<N> {
@@ -585,8 +575,8 @@ impl<const N: usize> Triangle<N> {
     }
 
     /// Varyings at a pixel where the planes are `p`, with depth `z`: one
-    /// normalisation, one reciprocal and, per varying, two 32 x 32-bit
-    /// products and one more for the quotient.
+    /// normalisation, one reciprocal, two weights and, per varying, two
+    /// 32 x 32-bit products.
     #[inline(always)]
     pub fn resolve(&self, p: &Planes, z: DepthFine) -> Sample<N> {
         let mut var = self.var0;
@@ -600,23 +590,18 @@ impl<const N: usize> Triangle<N> {
             let s = 34u32.wrapping_sub(clz64(p[2] as u64)) & 31;
             let den = (shr_low32_short(p[2], s) as u32 & ((1 << 30) - 1)) | 1 << 29;
             let (p1, p2) = (shr_low32_short(p[0], s), shr_low32_short(p[1], s));
-            // 2^62 / (4 den), in (2^30, 2^31]: fits a signed 32 x 32 product.
-            let r = recip_norm(den << 2) >> 1;
+            // 2^61 / (4 den) = 2^59 / den, in (2^29, 2^30].
+            let r = (recip_norm(den << 2) >> 2) as i32;
+            // The weights P_k / Q in 2.30: p_k r / 2^29 (|p_k r| < 2^60 on
+            // the triangle).
+            let l1 = shr_low32_short(mul_ii(p1, r), 29);
+            let l2 = shr_low32_short(mul_ii(p2, r), 29);
             for k in 0..N {
-                // |num| < den 2^bits on the triangle: 31 bits of it are kept
-                // (beyond the triangle the value wraps; the clamp below
-                // keeps it in range).
-                let num = mul_ii(p1, self.dvar[0][k]).wrapping_add(mul_ii(p2, self.dvar[1][k]));
-                let bits = self.bits[k];
-                // num / den = num r / 2^60.
-                let q = if bits <= 28 {
-                    // The common case: the product's high word, shifted
-                    // (`shr_low32` of the same values).
-                    let n = shr_low32_short(num, bits);
-                    ((mul_ii(n, r as i32) >> 32) as i32) >> (28 - bits)
-                } else {
-                    shr_low32(mul_iu(shr_low32(num, bits), r), 60 - bits)
-                };
+                // sum_k l_k (a_k - a_0) / 2^30: each product under 2^61 in
+                // magnitude (|l_k| <= 2^30 and |a_k - a_0| < 2^31 on the
+                // triangle; beyond it the sum wraps and is clamped below).
+                let num = mul_ii(l1, self.dvar[0][k]).wrapping_add(mul_ii(l2, self.dvar[1][k]));
+                let q = shr_low32_short(num, 30);
                 // The clamp to the corners' range only acts beyond the
                 // triangle's unsnapped edges (pixels the snap adds); max and
                 // min rather than `clamp`, which has a panic path.

@@ -13,7 +13,7 @@ use crate::formats::{
     DEPTH_FINE_BITS, DepthFine, Step, mul_iu, mul_wrapping_short, step_from_fixed,
 };
 use crate::mode::Interpolation;
-use crate::setup::{BaryFn, Edge, Planes, Sample, Triangle, planes_add, z_of};
+use crate::setup::{Edge, Planes, Sample, Triangle, planes_add, z_of};
 use crate::{Framebuffer, Shader};
 
 /// How attributes are interpolated along a row.
@@ -230,36 +230,41 @@ pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpo
     let y0 = fb.y0() as i32;
     let y1 = y0 + fb.rows() as i32 - 1;
     let mut written = 0;
-    // The planes and depth at the first pixel of the previous row drawn.
-    let mut at: Option<(i32, i32, Planes, i64)> = None;
+    // The planes (P_1, P_2, Q, depth) at column 0 of the previous row
+    // drawn: wrapping, exact modulo 2^64, so that adding a row's offset
+    // gives exact values near the triangle. Moving down a row adds the
+    // change per row; each row's first pixel is then one product away.
+    // (Rows, columns and their differences are within the screen, under
+    // MAX_SCREEN = 2^12: 16-bit factors.)
+    let f = [tri.planes[0], tri.planes[1], tri.planes[2], tri.zplane];
+    let mut at: Option<(i32, [i64; 4])> = None;
     for (py, xl, xr) in rows(tri, y0, y1) {
-        let (start, zv) = match at {
-            // `py - py0` rows down and `xl - px0` pixels across: exact steps.
-            // (Both offsets within the screen, under MAX_SCREEN = 2^12: 16-bit
-            // factors.)
-            Some((px0, py0, p, z)) => {
-                let (dx, dy) = ((xl - px0) as i16, (py - py0) as i16);
-                let mv = |v: i64, f: &BaryFn| {
-                    v.wrapping_add(mul_wrapping_short(f.a, dx))
-                        .wrapping_add(mul_wrapping_short(f.b, dy))
+        let base = match at {
+            Some((py0, v)) => {
+                let dy = py - py0;
+                let mv = |k: usize| {
+                    if dy == 1 {
+                        v[k].wrapping_add(f[k].b)
+                    } else {
+                        v[k].wrapping_add(mul_wrapping_short(f[k].b, dy as i16))
+                    }
                 };
-                let p = if N > 0 {
-                    [
-                        mv(p[0], &tri.planes[0]),
-                        mv(p[1], &tri.planes[1]),
-                        mv(p[2], &tri.planes[2]),
-                    ]
+                if N > 0 {
+                    [mv(0), mv(1), mv(2), mv(3)]
                 } else {
-                    p
-                };
-                (p, mv(z, &tri.zplane))
+                    [0, 0, 0, mv(3)]
+                }
             }
-            None => (
-                if N > 0 { tri.planes_at(xl, py) } else { [0; 3] },
-                tri.zplane.at(xl, py),
-            ),
+            None => f.map(|f| f.c.wrapping_add(mul_wrapping_short(f.b, py as i16))),
         };
-        at = Some((xl, py, start, zv));
+        at = Some((py, base));
+        let x = xl as i16;
+        let start: Planes = if N > 0 {
+            [0, 1, 2].map(|k| base[k].wrapping_add(mul_wrapping_short(f[k].a, x)))
+        } else {
+            [0; 3]
+        };
+        let zv = base[3].wrapping_add(mul_wrapping_short(f[3].a, x));
         let Some((row, depth)) = fb.row_mut((py - y0) as usize) else {
             continue;
         };
@@ -344,8 +349,9 @@ where
 
 /// Exact perspective at every pixel: the planes step right by exact
 /// integer increments and the mean is taken at each pixel; depth steps by
-/// its exact change per pixel.
-#[inline]
+/// its exact change per pixel. Out of line: its loop keeps more of its
+/// state in registers than inside the row walk.
+#[inline(never)]
 fn per_pixel<S: Shader<N>, const N: usize, const DEPTH: bool>(
     tri: &Triangle<N>,
     shader: &S,

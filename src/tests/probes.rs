@@ -259,35 +259,34 @@ fn stage_functions_skip_what_the_vertex_stage_cannot_produce() {
 }
 
 #[test]
-fn depth_step_in_64_bits_equals_the_128_bit_one() {
-    use crate::setup::{BaryFn, depth_step};
+fn depth_step_in_64_bits_equals_the_128_bit_sum() {
+    use crate::setup::depth_step;
+    // The same sum in 128-bit arithmetic: floor(f mant / 2^rs) per corner,
+    // times the depth difference, over 2^30, then 16.8 -> 16.16, saturated.
+    let wide = |f: [i64; 2], dz: [i32; 2], mant: u32, rs: i32| {
+        let s = |f: i64| (i128::from(f) * i128::from(mant)) >> rs;
+        let t = ((i128::from(dz[0]) * s(f[0])) >> 30) + ((i128::from(dz[1]) * s(f[1])) >> 30);
+        (t << 8).clamp(i128::from(i32::MIN), i128::from(i32::MAX)) as i32
+    };
     let mut r = Rng(12345);
-    let (mut narrow, mut n) = (0, 0);
-    while n < 200_000 {
-        n += 1;
+    let mut saturated = 0;
+    for n in 0..200_000 {
         let mut e = || (r.next() as i32) >> (r.next() % 32);
-        let f = [e(), e()].map(|e| BaryFn {
-            a: i64::from(e) << 16,
-            b: 0,
-            c: 0,
-        });
+        let f = [e(), e()].map(|e| i64::from(e) << 16);
         let dz = [
             (r.next() as i32) >> 8,
             (r.next() as i32) >> (8 + r.next() % 24),
         ];
         let mant = (r.next() as u32) | 1 << 31;
-        let rs = (r.next() % 72) as i32 - 6;
-        let wide = depth_step([f[0].a, f[1].a], dz, mant, rs, true);
-        let fast = depth_step([f[0].a, f[1].a], dz, mant, rs, false);
-        assert_eq!(fast, wide, "{f:?} {dz:?} {mant:#x} {rs}");
-        // Whether the 64-bit path took it (|e mant >> (rs - 16)| < 2^38 for both).
-        let small = |f: &BaryFn| {
-            let p = i128::from(f.a >> 16) * i128::from(mant);
-            (p >> (rs - 16).clamp(0, 127)).unsigned_abs() < 1 << 38
-        };
-        narrow +=
-            usize::from(rs >= 16 && dz[0].unsigned_abs() < 1 << 24 && small(&f[0]) && small(&f[1]));
+        let rs = 16 + (r.next() % 48) as i32;
+        let fast = depth_step(f, dz, mant, rs);
+        assert_eq!(
+            fast,
+            wide(f, dz, mant, rs),
+            "{n}: {f:?} {dz:?} {mant:#x} {rs}"
+        );
+        saturated += usize::from(fast == i32::MAX || fast == i32::MIN);
     }
-    // Both paths were exercised.
-    assert!(narrow > 20_000 && narrow < 190_000, "{narrow}");
+    // Both saturated and in-range values were compared.
+    assert!(saturated > 20_000 && saturated < 180_000, "{saturated}");
 }
