@@ -284,7 +284,7 @@ const Z_PLANE_BITS: u32 = ATTR_BITS;
 /// with rounded gradients; a varying is the notes' perspective-correct
 /// mean (11.4) `a = sum_k b_k w_k a_k / sum_k b_k w_k` with `w_k = 1/h_k`.
 /// Its numerator and denominator are planes too: with `B_k` scaled so
-/// that the area `D'` has [`AREA_BITS`] bits, `P_k = w_k B_k` (`k` = 1, 2)
+/// that the area `D'` has 37 bits, `P_k = w_k B_k` (`k` = 1, 2)
 /// and `Q = w_0 D' + (w_1 - w_0) B_1 + (w_2 - w_0) B_2` are exact integer
 /// planes, stepped exactly, and at a pixel
 /// `a = a_0 + (P_1 (a_1 - a_0) + P_2 (a_2 - a_0)) / Q`: one reciprocal

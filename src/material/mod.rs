@@ -19,8 +19,8 @@ mod wrap;
 pub use solid::{Marble, NoiseShader, SmoothStripes, Stripes};
 pub use sphere::{SphereMap, sphere_uv};
 pub use texture::{
-    Bilinear, Filter, Hermite, Modulated, Nearest, Origin, Sampler, Texel, TexelCoord, Texture,
-    Textured, Unfiltered, Wrap,
+    Bilinear, Filter, Filtered, Hermite, Modulated, Nearest, Origin, Sampler, Texel, TexelCoord,
+    Texture, Textured, Unfiltered, Wrap,
 };
 pub use volume::{NOISE_16, ValueNoise, Volume, VolumeSampler, VolumeShader, noise_table};
 

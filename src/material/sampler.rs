@@ -5,7 +5,8 @@ use embedded_graphics_core::pixelcolor::Rgb888;
 
 use super::filter::{Filter, lerp};
 use super::texture::{
-    FILTERED_FRAC_BITS, FRAC_MASK, HALF_TEXEL, TEXEL_FRAC_BITS, Texel, TexelCoord, Texture, rgb888,
+    FILTERED_FRAC_BITS, FRAC_MASK, FilterWeight, HALF_TEXEL, ONE, TEXEL_FRAC_BITS, Texel,
+    TexelCoord, Texture, rgb888,
 };
 use super::wrap::{Axis, Wrap, to_q32};
 
@@ -158,12 +159,51 @@ impl<'a, C: Texel> Sampler<'a, C> {
                 .rgb()
                 .map(|c| u32::from(c) << FILTERED_FRAC_BITS);
         }
+        let ([c00, c10, c01, c11], fw, gw) = self.quad::<F>(s, t);
+        let (c00, c10, c01, c11) = (c00.rgb(), c10.rgb(), c01.rgb(), c11.rgb());
+        core::array::from_fn(|k| {
+            let top = lerp(c00[k].into(), c10[k].into(), fw);
+            let bottom = lerp(c01[k].into(), c11[k].into(), fw);
+            (lerp(top, bottom, gw) + (1 << 15)) >> 16
+        })
+    }
+
+    /// Filter `F` at varyings `(s', t')` in the texel's own channel depth
+    /// ([`Texel::mean4`] of the four texels with the filter's weights):
+    /// a texel, within half a unit of its channels of the exact filter.
+    ///
+    /// ```
+    /// use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
+    /// use fixel::material::{Bilinear, Sampler, Texture, TexelCoord};
+    /// const T: [Rgb565; 2] = [Rgb565::new(0, 0, 0), Rgb565::new(31, 63, 31)];
+    /// let s = Sampler::new(Texture::new(&T, 2, 1).unwrap());
+    /// // A quarter of the way from texel 0 to texel 1 (varyings are 20.12).
+    /// let c = s.filter_native::<Bilinear>(TexelCoord::from_bits(1024), TexelCoord::from_bits(0));
+    /// assert_eq!(c, Rgb565::new(8, 16, 8));
+    /// ```
+    #[inline(always)]
+    pub fn filter_native<F: Filter>(&self, s: TexelCoord, t: TexelCoord) -> C {
+        if !F::INTERPOLATES {
+            return self.nearest(s, t);
+        }
+        let (c, fw, gw) = self.quad::<F>(s, t);
+        C::mean4(c, bilinear_weights(fw, gw))
+    }
+
+    /// The four texels around `(s', t')` (`[c00, c10, c01, c11]`, column
+    /// first) and filter `F`'s weights of the far column and row (0.12).
+    #[inline(always)]
+    fn quad<F: Filter>(
+        &self,
+        s: TexelCoord,
+        t: TexelCoord,
+    ) -> ([C; 4], FilterWeight, FilterWeight) {
         let (s, t) = (s.to_bits(), t.to_bits());
         let (i, j) = (s >> TEXEL_FRAC_BITS, t >> TEXEL_FRAC_BITS);
         let fw = F::weight((s & FRAC_MASK) as u32);
         let gw = F::weight((t & FRAC_MASK) as u32);
         let tex = &self.texture;
-        let (c00, c10, c01, c11) = match self.pow2_repeat {
+        let c = match self.pow2_repeat {
             Some(Pow2 { lw, lh, .. }) => {
                 let (mw, mh) = ((1u32 << lw) - 1, (1u32 << lh) - 1);
                 let (y0, y1) = ((j as u32 & mh) << lw, ((j + 1) as u32 & mh) << lw);
@@ -177,13 +217,13 @@ impl<'a, C: Texel> Sampler<'a, C> {
                     Some(table) => {
                         let at = |i: u32| {
                             let i = i as usize & (n - 1);
-                            table.get(i).copied().unwrap_or(tex.fallback).rgb()
+                            table.get(i).copied().unwrap_or(tex.fallback)
                         };
-                        (at(y0 + x0), at(y0 + x1), at(y1 + x0), at(y1 + x1))
+                        [at(y0 + x0), at(y0 + x1), at(y1 + x0), at(y1 + x1)]
                     }
                     None => {
-                        let at = |i: u32| tex.at_index(i as usize).rgb();
-                        (at(y0 + x0), at(y0 + x1), at(y1 + x0), at(y1 + x1))
+                        let at = |i: u32| tex.at_index(i as usize);
+                        [at(y0 + x0), at(y0 + x1), at(y1 + x0), at(y1 + x1)]
                     }
                 }
             }
@@ -192,15 +232,11 @@ impl<'a, C: Texel> Sampler<'a, C> {
                 let w = self.texture.width;
                 let (x0, x1) = (self.u.wrap(i), self.u.wrap(i + 1));
                 let (y0, y1) = (self.v.wrap(j) * w, self.v.wrap(j + 1) * w);
-                let at = |i: u32| tex.at_index(i as usize).rgb();
-                (at(y0 + x0), at(y0 + x1), at(y1 + x0), at(y1 + x1))
+                let at = |i: u32| tex.at_index(i as usize);
+                [at(y0 + x0), at(y0 + x1), at(y1 + x0), at(y1 + x1)]
             }
         };
-        core::array::from_fn(|k| {
-            let top = lerp(c00[k].into(), c10[k].into(), fw);
-            let bottom = lerp(c01[k].into(), c11[k].into(), fw);
-            (lerp(top, bottom, gw) + (1 << 15)) >> 16
-        })
+        (c, fw, gw)
     }
 
     /// Filter `F` at texture coordinates `uv`, through the same varyings
@@ -215,4 +251,17 @@ impl<'a, C: Texel> From<Texture<'a, C>> for Sampler<'a, C> {
     fn from(t: Texture<'a, C>) -> Self {
         Sampler::new(t)
     }
+}
+
+/// The four texels' weights `[w00, w10, w01, w11]` (0.12, summing to
+/// 4096) from the far column's and row's weights `fw`, `gw` (0..=4096):
+/// `w11 = fw gw` rounded, the others what makes each row and column sum
+/// exact. None is negative (each is within half a unit of its exact
+/// product).
+#[inline(always)]
+pub(crate) fn bilinear_weights(fw: FilterWeight, gw: FilterWeight) -> [u32; 4] {
+    let w11 = (fw * gw + (ONE / 2)) >> 12;
+    let (w10, w01) = (fw.wrapping_sub(w11), gw.wrapping_sub(w11));
+    let w00 = ONE.wrapping_sub(fw).wrapping_sub(gw).wrapping_add(w11);
+    [w00, w10, w01, w11]
 }

@@ -36,7 +36,7 @@ use embedded_graphics_core::pixelcolor::{Gray8, GrayColor, PixelColor, Rgb565, R
 // shaders are in private sibling modules, re-exported here at their paths.
 pub use super::filter::{Bilinear, Filter, Hermite, Nearest};
 pub use super::sampler::{Origin, Sampler};
-pub use super::textured::{Modulated, Textured, Unfiltered};
+pub use super::textured::{Filtered, Modulated, Textured, Unfiltered};
 pub use super::wrap::Wrap;
 pub use crate::formats::MODULATION_FRAC_BITS;
 
@@ -49,16 +49,44 @@ pub(super) const HALF_TEXEL: i64 = 1 << (TEXEL_FRAC_BITS - 1);
 pub const MAX_TEXTURE_SIZE: usize = 1 << 14;
 
 /// A texel format that can be filtered: its 8-bit channels (conventions §5:
-/// Rgb565 widened by embedded-graphics' `Rgb888::from`, Gray8 as `(l, l, l)`).
+/// Rgb565 widened by embedded-graphics' `Rgb888::from`, Gray8 as `(l, l, l)`),
+/// and the weighted mean of four texels in its own channel depth.
 pub trait Texel: PixelColor {
     /// The texel as 8-bit red, green, blue.
     fn rgb(self) -> [u8; 3];
+
+    /// The mean of four texels with weights `w` (0.12, summing to 4096),
+    /// channel by channel in the format's own depth, rounded to nearest
+    /// (the [`Filtered`] shader's filter).
+    ///
+    /// ```
+    /// use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
+    /// use fixel::material::Texel;
+    /// let c = [Rgb565::BLACK, Rgb565::WHITE, Rgb565::BLACK, Rgb565::WHITE];
+    /// assert_eq!(Rgb565::mean4(c, [1024; 4]), Rgb565::new(16, 32, 16));
+    /// ```
+    fn mean4(c: [Self; 4], w: [u32; 4]) -> Self;
+}
+
+/// `sum w_k c_k / 4096`, rounded to nearest (channels under 2^8: no overflow).
+#[inline(always)]
+fn mean4_channel(c: [u8; 4], w: [u32; 4]) -> u8 {
+    // (Wrapping: weights that do not sum to 4096 give a wrong colour, not a panic.)
+    let s = (0..4).fold(ONE / 2, |s, k| {
+        s.wrapping_add(w[k].wrapping_mul(u32::from(c[k])))
+    });
+    (s >> TEXEL_FRAC_BITS) as u8
 }
 
 impl Texel for Rgb888 {
     #[inline(always)]
     fn rgb(self) -> [u8; 3] {
         [self.r(), self.g(), self.b()]
+    }
+    #[inline(always)]
+    fn mean4(c: [Self; 4], w: [u32; 4]) -> Self {
+        let m = |f: fn(&Rgb888) -> u8| mean4_channel(c.each_ref().map(f), w);
+        Rgb888::new(m(Rgb888::r), m(Rgb888::g), m(Rgb888::b))
     }
 }
 
@@ -67,6 +95,12 @@ impl Texel for Rgb565 {
     fn rgb(self) -> [u8; 3] {
         Rgb888::from(self).rgb()
     }
+    /// In 5, 6 and 5 bits.
+    #[inline(always)]
+    fn mean4(c: [Self; 4], w: [u32; 4]) -> Self {
+        let m = |f: fn(&Rgb565) -> u8| mean4_channel(c.each_ref().map(f), w);
+        Rgb565::new(m(Rgb565::r), m(Rgb565::g), m(Rgb565::b))
+    }
 }
 
 impl Texel for Gray8 {
@@ -74,6 +108,10 @@ impl Texel for Gray8 {
     fn rgb(self) -> [u8; 3] {
         let l = self.luma();
         [l, l, l]
+    }
+    #[inline(always)]
+    fn mean4(c: [Self; 4], w: [u32; 4]) -> Self {
+        Gray8::new(mean4_channel(c.map(|c| c.luma()), w))
     }
 }
 

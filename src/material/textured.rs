@@ -1,12 +1,12 @@
-//! The 2-D texture shaders (conventions §5): [`Textured`], [`Unfiltered`]
-//! and [`Modulated`], with the span loops and the modulation.
+//! The 2-D texture shaders (conventions §5): [`Textured`], [`Unfiltered`],
+//! [`Filtered`] and [`Modulated`], with the span loops and the modulation.
 
 use core::marker::PhantomData;
 
 use embedded_graphics_core::pixelcolor::{PixelColor, Rgb888};
 
 use super::filter::{Bilinear, Filter, Hermite, Nearest};
-use super::sampler::{Pow2, Sampler};
+use super::sampler::{Pow2, Sampler, bilinear_weights};
 use super::texture::{FILTERED_FRAC_BITS, TEXEL_FRAC_BITS, Texel, TexelCoord, rgb888};
 use crate::formats::{DEPTH_FINE_BITS, DepthFine, MODULATION_FRAC_BITS, Step};
 use crate::{Corner, Shader};
@@ -231,8 +231,166 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
     }
 }
 
-/// The nearest pow2 loop: `texel(u, v)` at each pixel that passes the depth
-/// test, `u`, `v` (16.16) and depth stepping by constants.
+/// A bilinear or Hermite texture written without conversion (output
+/// colour = texel type): the filter is taken in the texel's own channel
+/// depth ([`Texel::mean4`], e.g. 5, 6 and 5 bits for Rgb565), with one set
+/// of four weights per pixel, rounded to nearest. The fast filtered shader
+/// for a framebuffer of the texture's colour; [`Textured`] filters in 8-bit
+/// channels for any output colour. Varyings: `[s', t']` in [`TexelCoord`].
+///
+/// Within 0.65 of a unit of the exact filter of the texels widened to 8
+/// bits (half a unit of rounding, the weights' and the varyings' 2^-12
+/// quanta, and for Rgb565 the widening's departure from a linear map;
+/// 0.60 measured, `host-tests/tests/filtered.rs`), so within one unit of
+/// [`Textured`]'s result converted to the texel type.
+///
+/// ```
+/// use fixel::pixelcolor::{Rgb565, RgbColor};
+/// use fixel::material::{Filtered, Texture};
+/// use fixel::{Corner, Shader};
+/// const T: [Rgb565; 2] = [Rgb565::BLACK, Rgb565::WHITE];
+/// let shader = Filtered::bilinear(Texture::new(&T, 2, 1).unwrap().into());
+/// // Half way between the two texel centres.
+/// let c = Corner { position: [0.0; 3], uv: [0.5, 0.0], color: [255; 3] };
+/// assert_eq!(shader.shade(&shader.triangle(&[c; 3])[0]), Rgb565::new(16, 32, 16));
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct Filtered<'a, C, F = Bilinear> {
+    sampler: Sampler<'a, C>,
+    _m: PhantomData<F>,
+}
+
+impl<'a, C: Texel, F: Filter> Filtered<'a, C, F> {
+    /// The shader with filter `F`.
+    pub fn new(sampler: Sampler<'a, C>) -> Self {
+        Filtered {
+            sampler,
+            _m: PhantomData,
+        }
+    }
+}
+
+impl<'a, C: Texel> Filtered<'a, C, Bilinear> {
+    /// The shader with the [`Bilinear`] filter (see [`Filtered`]).
+    pub fn bilinear(sampler: Sampler<'a, C>) -> Self {
+        Filtered::new(sampler)
+    }
+}
+
+impl<'a, C: Texel> Filtered<'a, C, Hermite> {
+    /// The shader with the [`Hermite`] filter: its weights, then the same
+    /// mean as [`Filtered::bilinear`].
+    ///
+    /// ```
+    /// use fixel::pixelcolor::{Gray8, GrayColor};
+    /// use fixel::material::{Filtered, Texture};
+    /// use fixel::{Corner, Shader};
+    /// const T: [Gray8; 2] = [Gray8::new(0), Gray8::new(200)];
+    /// let shader = Filtered::hermite(Texture::new(&T, 2, 1).unwrap().into());
+    /// // A quarter of a texel past texel 0's centre: 3/16 - 2/64 = 0.15625.
+    /// let c = Corner { position: [0.0; 3], uv: [0.375, 0.0], color: [255; 3] };
+    /// assert_eq!(shader.shade(&shader.triangle(&[c; 3])[0]).luma(), 31);
+    /// ```
+    pub fn hermite(sampler: Sampler<'a, C>) -> Self {
+        Filtered::new(sampler)
+    }
+}
+
+impl<C: Texel, F: Filter> Shader<2> for Filtered<'_, C, F> {
+    type Color = C;
+    fn triangle(&self, corners: &[Corner; 3]) -> [[i32; 2]; 3] {
+        self.sampler.varyings::<F>(corners.each_ref().map(|c| c.uv))
+    }
+    #[inline(always)]
+    fn shade(&self, v: &[i32; 2]) -> C {
+        let [s, t] = v.map(TexelCoord::from_bits);
+        self.sampler.filter_native::<F>(s, t)
+    }
+
+    /// Power-of-two tables with repeat: as [`Unfiltered`]'s loop, the
+    /// sample point steps in 16.16 texels (within 2^-11 texel of the
+    /// provided loop's over 32 pixels), and the four texels are bit masks
+    /// of it, with no check per texel. Other tables use the provided loop.
+    #[inline(always)]
+    fn shade_span<const DEPTH: bool>(
+        &self,
+        pixels: &mut [C],
+        depth: &mut [u16],
+        var: [i32; 2],
+        step: [Step; 2],
+        z: DepthFine,
+        dz: i32,
+    ) {
+        let fallback = self.sampler.texture.fallback;
+        let pow2 = self.sampler.pow2_repeat;
+        let Some((Pow2 { table, lw, lh }, last)) =
+            pow2.and_then(|p| Some((p, p.table.len().checked_sub(1)?)))
+        else {
+            return filtered_span_general::<C, F, DEPTH>(self, pixels, depth, var, step, z, dz);
+        };
+        let texel_frac = 16 - TEXEL_FRAC_BITS;
+        let start = |v: i32| ((v as u32) << texel_frac).wrapping_add(1 << (texel_frac - 1));
+        let (u, v) = (start(var[0]), start(var[1]));
+        let (du, dv) = ((step[0] >> 28) as u32, (step[1] >> 28) as u32);
+        let frac = |x: u32| F::weight((x >> texel_frac) & ((1 << TEXEL_FRAC_BITS) - 1));
+        // The four texels of a table whose columns are the low `lw` bits of
+        // an index (mask `mw`) and whose rows are the rest (mask `rows`).
+        macro_rules! texel {
+            ($table:expr, $lw:expr, $mw:expr, $rows:expr, $last:expr) => {
+                |u: u32, v: u32| {
+                    let (x0, y0) = ((u >> 16) & $mw, ((v >> 16) << $lw) & $rows);
+                    let (x1, y1) = ((x0 + 1) & $mw, y0.wrapping_add($mw + 1) & $rows);
+                    let at = |i: u32| $table.get(i as usize & $last).copied().unwrap_or(fallback);
+                    let c = [at(y0 | x0), at(y0 | x1), at(y1 | x0), at(y1 | x1)];
+                    C::mean4(c, bilinear_weights(frac(u), frac(v)))
+                }
+            };
+        }
+        // The common square sizes with their masks as constants, which
+        // frees three registers of the loop (not on ARMv6-M: see Unfiltered).
+        macro_rules! sized {
+            ($($l:literal),*) => {
+                match (lw, lh) {
+                    $(($l, $l) => {
+                        if let Ok(table) = <&[C; 1 << (2 * $l)]>::try_from(table) {
+                            const MW: u32 = (1 << $l) - 1;
+                            const ROWS: u32 = MW << $l;
+                            let texel = texel!(table, $l, MW, ROWS, (1usize << (2 * $l)) - 1);
+                            return nearest_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
+                        }
+                    })*
+                    _ => {}
+                }
+            };
+        }
+        if cfg!(not(fixel_mul16)) {
+            sized!(5, 6, 7, 8);
+        }
+        let mw = (1u32 << lw) - 1;
+        let rows = last as u32 & !mw;
+        let texel = texel!(table, lw, mw, rows, last);
+        nearest_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
+    }
+}
+
+/// The provided span loop for [`Filtered`] (tables that are not
+/// power-of-two repeats), out of line like [`Unfiltered`]'s.
+#[inline(never)]
+fn filtered_span_general<C: Texel, F: Filter, const DEPTH: bool>(
+    shader: &Filtered<'_, C, F>,
+    pixels: &mut [C],
+    depth: &mut [u16],
+    var: [i32; 2],
+    step: [Step; 2],
+    z: DepthFine,
+    dz: i32,
+) {
+    crate::shader::shade_span_each::<_, 2, DEPTH>(shader, pixels, depth, var, step, z, dz);
+}
+
+/// The pow2 span loop of [`Unfiltered`] and [`Filtered`]: `texel(u, v)` at
+/// each pixel that passes the depth test, `u`, `v` (16.16) and depth
+/// stepping by constants.
 #[inline(always)]
 fn nearest_loop<C: Texel, const DEPTH: bool>(
     pixels: &mut [C],

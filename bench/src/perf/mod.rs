@@ -10,7 +10,7 @@ pub mod error;
 pub mod peers;
 
 use embedded_graphics_core::pixelcolor::{PixelColor, Rgb565, Rgb888, RgbColor};
-use fixel::material::{Bilinear, Hermite, Nearest, Texture, Textured, Unfiltered};
+use fixel::material::{Bilinear, Filtered, Hermite, Nearest, Texture, Textured, Unfiltered};
 use fixel::{
     Cull, DrawOptions, Framebuffer, Interp, Mat4, MeshBuf, Perspective, Shader, Stats, draw,
 };
@@ -261,8 +261,9 @@ pub fn texture() -> Texture<'static, Rgb565> {
     Texture::new(&TEXTURE[..], TEX, TEX).expect("texture")
 }
 
-/// Draws `scene` with `filter` and `interp` into an Rgb565 target
-/// (nearest is [`Unfiltered`]: the texel itself, as the firmware draws it).
+/// Draws `scene` with `filter` and `interp` into an Rgb565 target, with
+/// the shaders the firmware uses: [`Unfiltered`] (the texel itself) and
+/// [`Filtered`] (the filter in Rgb565's own channels).
 pub fn draw565(
     scene: &PerfScene,
     filter: Filter,
@@ -272,8 +273,8 @@ pub fn draw565(
     let s = texture().into();
     match filter {
         Filter::Nearest => scene.draw_with(fb, &Unfiltered::new(s), interp),
-        Filter::Bilinear => scene.draw_with(fb, &Textured::<_, Bilinear, Rgb565>::new(s), interp),
-        Filter::Hermite => scene.draw_with(fb, &Textured::<_, Hermite, Rgb565>::new(s), interp),
+        Filter::Bilinear => scene.draw_with(fb, &Filtered::<_, Bilinear>::new(s), interp),
+        Filter::Hermite => scene.draw_with(fb, &Filtered::<_, Hermite>::new(s), interp),
     }
 }
 

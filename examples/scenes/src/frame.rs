@@ -4,7 +4,7 @@
 
 use crate::sphere_floor::{self, SceneBins, SphereFloor, TEX, TEXTURE};
 use embedded_graphics_core::pixelcolor::{IntoStorage, Rgb565};
-use fixel::material::{Bilinear, Hermite, Texture, Textured, Unfiltered};
+use fixel::material::{Bilinear, Filtered, Hermite, Texture, Unfiltered};
 use fixel::mode::{FloatVertices, IntVertices};
 use fixel::{Framebuffer, Interp, Stats};
 
@@ -182,8 +182,8 @@ impl Scenes {
         }
         match scene.filter {
             Filter::Nearest => go!(Unfiltered::new(tex.into())),
-            Filter::Bilinear => go!(Textured::<_, Bilinear, Rgb565>::new(tex.into())),
-            Filter::Hermite => go!(Textured::<_, Hermite, Rgb565>::new(tex.into())),
+            Filter::Bilinear => go!(Filtered::<_, Bilinear>::new(tex.into())),
+            Filter::Hermite => go!(Filtered::<_, Hermite>::new(tex.into())),
         }
     }
 }
