@@ -5,7 +5,7 @@
 //! |---|---|---|
 //! | [`Subpixel`] | `i32`, 24.8 | a window coordinate snapped to 1/256 pixel (coverage) |
 //! | [`AttrCoord`] | `i32`, 16.16 | an unsnapped window coordinate (attributes) |
-//! | [`Bary`] | `i32`, 2.30 | a screen-space barycentric weight, `1 << 30` is one |
+//! | [`Bary`] | `i32`, 2.30 | a weight of the perspective mean `P_k / Q` at a knot, or a barycentric weight's change per pixel (set-up), `1 << 30` is one |
 //! | [`DepthQ`] | `i32`, 16.8 | depth in units of the `u16` buffer, 8 fractional bits |
 //! | [`DepthFine`] | `u32`, 16.16 | a pixel's depth as the spans step it |
 //! | [`PerspWeight`] | `u32`, 0.24 | `1/h` of a corner over the largest `1/h` of its triangle |
@@ -42,7 +42,8 @@ pub const ATTR_BITS: u32 = 16;
 /// One pixel in [`AttrCoord`] units.
 pub const ATTR_ONE: i32 = 1 << ATTR_BITS;
 
-/// A screen-space barycentric weight in 2.30: `1 << BARY_BITS` is one.
+/// A weight in 2.30 (`1 << BARY_BITS` is one): at a knot, the perspective
+/// mean's `P_k / Q`; in set-up, a barycentric weight's change per pixel.
 pub type Bary = i32;
 /// Fractional bits of [`Bary`].
 pub const BARY_BITS: u32 = 30;

@@ -15,7 +15,7 @@
 //! Mesh + Camera -> vertex  transform, outcode, divide (cached per vertex)
 //!               -> clip    near/far and guard-band planes, homogeneous space
 //!               -> setup   snap to 1/256 px, cull, exact edge functions,
-//!                          barycentrics over the unsnapped corners
+//!                          perspective planes over the unsnapped corners
 //!               -> span    exact row bounds, spans stepped (perspective per
 //!                          pixel, every 8/16/32 pixels, or affine)
 //!               -> material texture tables, 3-D arrays, stripes, sphere map
@@ -52,7 +52,7 @@
 //! cull: Cull::Back, depth: mode::DepthTest, vertices: mode::IntVertices }`)
 //! only that path is compiled,
 //! and [`draw_cached`] keeps the post-transform cache in storage the caller
-//! owns: a textured scene links 14-16 KB of fixel code and draws in about 1.5 KB
+//! owns: a textured scene links 13-15 KB of fixel code and draws in about 1.5 KB
 //! of stack on a Cortex-M (the README's "Flash and RAM budgets").
 
 pub mod material;

@@ -9,14 +9,15 @@
 //! notes' perspective-correct interpolation (11.4) over the *unsnapped*
 //! corners (as Mesa's llvmpipe does: coverage snapped, attributes not):
 //! the set-up builds exact integer barycentric numerators `B_1`, `B_2`
-//! ([`BaryFn`]) and one reciprocal of the doubled area; the span stage
-//! steps the numerators exactly and takes, at each knot, the mean
-//! `sum b w a / sum b w` (`w = 1/h`) clamped to the corners' range
-//! ([`Triangle::resolve`]). Stepping and direct evaluation give the same
-//! bits, so bands equal the full frame.
+//! ([`BaryFn`]) and from them exact integer planes of the mean's weights
+//! and denominator, `P_k = w_k B_k` and `Q = sum_k w_k B_k` (`w = 1/h`),
+//! and a depth plane; the span stage steps the planes exactly and takes,
+//! at each knot, `a_0 + sum_k (P_k / Q) (a_k - a_0)` clamped to the
+//! corners' range ([`Triangle::resolve`]). Stepping and direct evaluation
+//! give the same bits, so bands equal the full frame.
 
 use crate::formats::{
-    ATTR_BITS, ATTR_ONE, BARY_BITS, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS,
+    ATTR_BITS, ATTR_ONE, BARY_BITS, Bary, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS,
     PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz64, mul_ii, mul_iu, mul_wrapping,
     recip_norm, shr_low32_short,
 };
@@ -594,8 +595,8 @@ impl<const N: usize> Triangle<N> {
             let r = (recip_norm(den << 2) >> 2) as i32;
             // The weights P_k / Q in 2.30: p_k r / 2^29 (|p_k r| < 2^60 on
             // the triangle).
-            let l1 = shr_low32_short(mul_ii(p1, r), 29);
-            let l2 = shr_low32_short(mul_ii(p2, r), 29);
+            let l1: Bary = shr_low32_short(mul_ii(p1, r), 29);
+            let l2: Bary = shr_low32_short(mul_ii(p2, r), 29);
             for k in 0..N {
                 // sum_k l_k (a_k - a_0) / 2^30: each product under 2^61 in
                 // magnitude (|l_k| <= 2^30 and |a_k - a_0| < 2^31 on the
