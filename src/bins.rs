@@ -4,8 +4,10 @@
 //! buffer repeats the draw call per band. [`Bins`] runs the vertex stage
 //! once per frame, sorts the triangles into per-band lists (a triangle
 //! that spans several bands is listed in each), and [`draw_binned`] then
-//! walks only the triangles of the band being drawn. The image is
-//! bit-identical to drawing every triangle.
+//! walks only the triangles of the band being drawn; with the caller's
+//! cache ([`Bins::new_cached`], [`draw_binned_cached`]) the bands reuse the
+//! binning's vertices. The image is bit-identical to drawing every
+//! triangle.
 
 use crate::clip::Polygon;
 use crate::mode::{DepthMode, Interpolation, VertexPath};
@@ -45,6 +47,8 @@ pub struct Bins<'s, const B: usize> {
     ends: [u32; B],
     band_rows: usize,
     bands: usize,
+    /// The frame number the binning gave the caller's cache (0: its own).
+    frame: u32,
 }
 
 impl<'s, const B: usize> Bins<'s, B> {
@@ -55,8 +59,9 @@ impl<'s, const B: usize> Bins<'s, B> {
     /// the screen needs more than `B` bands, the mesh has more than 65536
     /// triangles, or `storage` cannot hold the lists ([`bin_storage_len`]
     /// entries always can). Keeps a post-transform cache of
-    /// [`CACHE`] entries on its stack (2,576 bytes); [`Bins::new_cached`]
-    /// takes one the caller owns.
+    /// [`CACHE`] entries on its stack (2,600 bytes); [`Bins::new_cached`]
+    /// takes one the caller owns, whose vertices the bands' draws can then
+    /// reuse ([`draw_binned_cached`]).
     pub fn new<I: Interpolation, D: DepthMode, V: VertexPath>(
         storage: &'s mut [u16],
         mesh: &Mesh<'_>,
@@ -67,9 +72,12 @@ impl<'s, const B: usize> Bins<'s, B> {
         band_rows: usize,
     ) -> Result<Self, Error> {
         let mut cache = VertexCache::<CACHE>::new();
-        Self::new_cached(
+        let mut bins = Self::new_cached(
             storage, &mut cache, mesh, mvp, opts, width, height, band_rows,
-        )
+        )?;
+        // (Its cache is gone with this call: nothing for the draws to reuse.)
+        bins.frame = 0;
+        Ok(bins)
     }
 
     /// [`Bins::new`] with the caller's post-transform cache (see
@@ -121,7 +129,7 @@ impl<'s, const B: usize> Bins<'s, B> {
                 capacity: 1 << 16,
             });
         }
-        let mut stage = VertexStage::<K, V>::new(mesh, mvp, width, height, cache);
+        let (mut stage, frame) = VertexStage::<K, V>::for_frame(mesh, mvp, width, height, cache);
         let mut counts = [0u32; B];
         for t in 0..mesh.len() {
             if let Some((b0, b1)) = band_range(&mut stage, mesh, t, opts.cull, height, band_rows) {
@@ -161,6 +169,7 @@ impl<'s, const B: usize> Bins<'s, B> {
             ends,
             band_rows,
             bands,
+            frame,
         })
     }
 
@@ -313,7 +322,12 @@ where
 }
 
 /// [`draw_binned`] with the caller's post-transform cache (see
-/// [`draw_cached`](crate::draw_cached)): the same bits.
+/// [`draw_cached`](crate::draw_cached)): the same bits. Given the cache
+/// that made `bins` ([`Bins::new_cached`], the same mesh, matrix and
+/// screen, no other draw with it since), it keeps the vertices the binning
+/// transformed instead of emptying the cache, so with an entry per vertex
+/// of the mesh (one cache per mesh) a frame of bands transforms each
+/// vertex once.
 ///
 /// ```
 /// use embedded_graphics_core::pixelcolor::{Rgb565, RgbColor};
@@ -353,7 +367,7 @@ where
     let (y0, rows) = (fb.y0(), fb.rows());
     let aligned = y0 % bins.band_rows == 0 && rows <= bins.band_rows;
     if !aligned {
-        return draw_triangles(fb, cache, mesh, mvp, shader, opts, 0..mesh.len());
+        return draw_triangles(fb, cache, mesh, mvp, shader, opts, 0..mesh.len(), 0);
     }
     let list = bins.band(y0 / bins.band_rows);
     draw_triangles(
@@ -364,5 +378,6 @@ where
         shader,
         opts,
         list.iter().map(|&t| usize::from(t)),
+        bins.frame,
     )
 }

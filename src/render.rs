@@ -122,7 +122,7 @@ impl core::ops::AddAssign for Stats {
 /// Draws `mesh` transformed by `mvp` (projection * view * model) with
 /// `shader` into `fb`. Cannot fail: input that cannot be drawn is skipped
 /// and counted in the returned [`Stats`]. Keeps a post-transform cache of
-/// [`CACHE`] entries on its stack (2,576 bytes); [`draw_cached`] takes one
+/// [`CACHE`] entries on its stack (2,600 bytes); [`draw_cached`] takes one
 /// the caller owns instead.
 ///
 /// ```
@@ -151,7 +151,7 @@ where
     S: Shader<N>,
 {
     let mut cache = VertexCache::<CACHE>::new();
-    draw_triangles(fb, &mut cache, mesh, mvp, shader, opts, 0..mesh.len())
+    draw_triangles(fb, &mut cache, mesh, mvp, shader, opts, 0..mesh.len(), 0)
 }
 
 /// [`draw`] with the caller's post-transform cache, for small stacks: the
@@ -197,12 +197,15 @@ pub fn draw_cached<
 where
     S: Shader<N>,
 {
-    draw_triangles(fb, cache, mesh, mvp, shader, opts, 0..mesh.len())
+    draw_triangles(fb, cache, mesh, mvp, shader, opts, 0..mesh.len(), 0)
 }
 
-/// Draws the listed triangles of `mesh`, in order. Out of line, so that
-/// a caller's code holds a call, not the pipeline's entry.
+/// Draws the listed triangles of `mesh`, in order; `frame` is the number
+/// of the binning pass whose vertices `cache` may hold (0: none, so it is
+/// emptied). Out of line, so that a caller's code holds a call, not the
+/// pipeline's entry.
 #[inline(never)]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn draw_triangles<S, const N: usize, I, D, V, const K: usize>(
     fb: &mut Framebuffer<'_, S::Color>,
     cache: &mut VertexCache<K>,
@@ -211,6 +214,7 @@ pub(crate) fn draw_triangles<S, const N: usize, I, D, V, const K: usize>(
     shader: &S,
     opts: &DrawOptions<I, D, V>,
     triangles: impl Iterator<Item = usize>,
+    frame: u32,
 ) -> Stats
 where
     S: Shader<N>,
@@ -227,15 +231,17 @@ where
     match D::FIXED {
         Some(true) if !fb.has_depth() => Stats::default(),
         Some(true) => {
-            draw_mesh::<S, N, I, V, true, K>(fb, cache, mesh, mvp, shader, &opts, triangles)
+            draw_mesh::<S, N, I, V, true, K>(fb, cache, mesh, mvp, shader, &opts, triangles, frame)
         }
         Some(false) => {
-            draw_mesh::<S, N, I, V, false, K>(fb, cache, mesh, mvp, shader, &opts, triangles)
+            draw_mesh::<S, N, I, V, false, K>(fb, cache, mesh, mvp, shader, &opts, triangles, frame)
         }
         None if fb.has_depth() => {
-            draw_mesh::<S, N, I, V, true, K>(fb, cache, mesh, mvp, shader, &opts, triangles)
+            draw_mesh::<S, N, I, V, true, K>(fb, cache, mesh, mvp, shader, &opts, triangles, frame)
         }
-        None => draw_mesh::<S, N, I, V, false, K>(fb, cache, mesh, mvp, shader, &opts, triangles),
+        None => {
+            draw_mesh::<S, N, I, V, false, K>(fb, cache, mesh, mvp, shader, &opts, triangles, frame)
+        }
     }
 }
 
@@ -249,6 +255,7 @@ fn band_of<C: embedded_graphics_core::pixelcolor::PixelColor>(
 /// The per-triangle loop. Out of line: its code is shared by every caller
 /// of one shader and mode, and its frame stays small.
 #[inline(never)]
+#[allow(clippy::too_many_arguments)]
 fn draw_mesh<S, const N: usize, I, V, const DEPTH: bool, const K: usize>(
     fb: &mut Framebuffer<'_, S::Color>,
     cache: &mut VertexCache<K>,
@@ -257,13 +264,15 @@ fn draw_mesh<S, const N: usize, I, V, const DEPTH: bool, const K: usize>(
     shader: &S,
     opts: &DrawOptions<I, (), V>,
     triangles: impl Iterator<Item = usize>,
+    frame: u32,
 ) -> Stats
 where
     S: Shader<N>,
     I: Interpolation,
     V: VertexPath,
 {
-    let mut stage = VertexStage::<K, V>::new(mesh, mvp, fb.width(), fb.screen_height(), cache);
+    let (w, h) = (fb.width(), fb.screen_height());
+    let mut stage = VertexStage::<K, V>::resume(mesh, mvp, w, h, cache, frame);
     let vp = *stage.viewport();
     let band = band_of(fb);
     let mut stats = Stats::default();

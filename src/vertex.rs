@@ -368,7 +368,7 @@ fn floor_i32(x: f32) -> i32 {
 
 /// Entries of the post-transform cache [`draw`](crate::draw) keeps on its
 /// stack: grid and sphere meshes reuse each vertex within about one row of
-/// triangles, so 64 entries (36 bytes each; 2,576 bytes with the draw's transform,
+/// triangles, so 64 entries (36 bytes each; 2,600 bytes with the draw's transform,
 /// viewport and planes) catch most reuse.
 pub const CACHE: usize = 64;
 
@@ -396,14 +396,21 @@ pub enum Corners {
 /// The post-transform cache of a draw call, direct-mapped by vertex index,
 /// in storage the caller owns: `K` entries of 36 bytes (`K` a power of two;
 /// another `K` fails to compile), and the draw's transform, viewport and
-/// clip planes, and the integer path's transform (272 bytes), which then stay off the stack too. A draw
+/// clip planes, and the integer path's transform (296 bytes), which then stay off the stack too. A draw
 /// resets it, so one cache serves any number of draws, one at a time.
+///
+/// In band rendering it is also a frame's vertex store: the bands' draws
+/// ([`draw_binned_cached`](crate::draw_binned_cached)) with the cache that
+/// made their [`Bins`](crate::Bins) ([`Bins::new_cached`](crate::Bins::new_cached))
+/// reuse the vertices the binning transformed, when it is for the same
+/// mesh, matrix, screen and vertex path. With `K` at least the mesh's
+/// vertex count, each vertex is transformed once per frame.
 ///
 /// ```
 /// use fixel::VertexCache;
-/// // 2,576 bytes of static RAM instead of stack, for `draw_cached`.
+/// // 2,600 bytes of static RAM instead of stack, for `draw_cached`.
 /// static CACHE: std::sync::Mutex<VertexCache<64>> = std::sync::Mutex::new(VertexCache::new());
-/// assert_eq!(core::mem::size_of::<VertexCache<64>>(), 64 * 36 + 272);
+/// assert_eq!(core::mem::size_of::<VertexCache<64>>(), 64 * 36 + 296);
 /// ```
 #[derive(Debug, Clone)]
 pub struct VertexCache<const K: usize = CACHE> {
@@ -411,6 +418,12 @@ pub struct VertexCache<const K: usize = CACHE> {
     xf: IntTransform,
     vp: Viewport,
     planes: Planes,
+    /// What the entries were made from: the mesh's position table (address
+    /// and length) and whether by the integer path.
+    key: [u32; 4],
+    /// The binning pass that filled it (0: none), and the last one given.
+    frame: u32,
+    frames: u32,
     tags: [u32; K],
     entries: [Transformed; K],
 }
@@ -429,6 +442,9 @@ impl<const K: usize> VertexCache<K> {
             xf: IntTransform::EMPTY,
             vp: Viewport::new(1, 1),
             planes: Planes::new(1, 1),
+            key: [0; 4],
+            frame: 0,
+            frames: 0,
             tags: [u32::MAX; K],
             entries: [Transformed { code: 0, win: None }; K],
         }
@@ -439,6 +455,20 @@ impl<const K: usize> Default for VertexCache<K> {
     fn default() -> Self {
         Self::new()
     }
+}
+
+/// What a cache's entries are made from: the mesh's position table (its
+/// address and length) and the vertex path.
+fn mesh_key<V: VertexPath>(mesh: &Mesh<'_>) -> [u32; 4] {
+    let p = mesh.positions();
+    let a = p.as_ptr() as usize as u64;
+    // (A mesh has at most 65536 vertices.)
+    [
+        a as u32,
+        (a >> 32) as u32,
+        p.len() as u32,
+        u32::from(V::INTEGER),
+    ]
 }
 
 /// The vertex stage of one draw call, over a caller's [`VertexCache`], in
@@ -469,10 +499,65 @@ impl<'m, 'c, const K: usize, V: VertexPath> VertexStage<'m, 'c, K, V> {
         height: usize,
         cache: &'c mut VertexCache<K>,
     ) -> Self {
+        Self::start(mesh, mvp, width, height, cache, 0)
+    }
+
+    /// [`VertexStage::new`] for a binning pass: the cache is marked with a
+    /// new frame number (never 0), returned for the bins.
+    pub(crate) fn for_frame(
+        mesh: &Mesh<'m>,
+        mvp: &Mat4,
+        width: usize,
+        height: usize,
+        cache: &'c mut VertexCache<K>,
+    ) -> (Self, u32) {
+        let frame = cache.frames.wrapping_add(1).max(1);
+        cache.frames = frame;
+        (Self::start(mesh, mvp, width, height, cache, frame), frame)
+    }
+
+    /// The stage of a band's draw for the bins of frame `frame`: the cache
+    /// as the binning left it if it holds that frame's vertices of this
+    /// mesh, matrix (to the bit), screen and path; else emptied
+    /// ([`VertexStage::new`]).
+    pub(crate) fn resume(
+        mesh: &Mesh<'m>,
+        mvp: &Mat4,
+        width: usize,
+        height: usize,
+        cache: &'c mut VertexCache<K>,
+        frame: u32,
+    ) -> Self {
+        let bits = |m: &Mat4| m.cols.map(|c| c.map(f32::to_bits));
+        let keep = frame != 0
+            && cache.frame == frame
+            && cache.key == mesh_key::<V>(mesh)
+            && bits(&cache.mvp) == bits(mvp)
+            && (cache.vp.width, cache.vp.height) == (width as i32, height as i32);
+        if !keep {
+            return Self::start(mesh, mvp, width, height, cache, 0);
+        }
+        VertexStage {
+            positions: mesh.positions(),
+            cache,
+            path: core::marker::PhantomData,
+        }
+    }
+
+    fn start(
+        mesh: &Mesh<'m>,
+        mvp: &Mat4,
+        width: usize,
+        height: usize,
+        cache: &'c mut VertexCache<K>,
+        frame: u32,
+    ) -> Self {
         cache.tags.fill(u32::MAX);
         cache.mvp = *mvp;
         cache.vp = Viewport::new(width, height);
         cache.planes = Planes::new(width, height);
+        cache.key = mesh_key::<V>(mesh);
+        cache.frame = frame;
         V::prepare(&mut cache.xf, mvp, mesh);
         VertexStage {
             positions: mesh.positions(),

@@ -208,3 +208,62 @@ fn bands_with_near_clipped_triangles_equal_the_full_frame() {
         assert!(px == full && depth == full_depth, "bands of {rows} rows");
     }
 }
+
+/// Bands drawn with the caches that binned them (one per mesh) reuse the
+/// binning's vertices: large caches (every vertex kept), small ones (some
+/// kept, the rest transformed again) and a cache another draw used in
+/// between (emptied, so transformed again) all give the full frame, on
+/// both vertex paths.
+#[test]
+fn bands_reusing_the_binning_caches_equal_the_full_frame() {
+    fn run<V: fixel::mode::VertexPath, const K: usize>(rows: usize, interleave: bool) {
+        let tex = texels();
+        let shader = Unfiltered::new(Texture::new(&tex, 64, 64).unwrap().into());
+        let opts = DrawOptions::new(Interp::Span16, Cull::Back).with_vertices(V::default());
+        let (full, full_depth, _) = render(true, |fb, m, mvp| draw(fb, m, mvp, &shader, &opts));
+        let (sphere, floor, mvp) = scene();
+        let meshes = [floor.mesh().unwrap(), sphere.mesh().unwrap()];
+        let mut caches = [VertexCache::<K>::new(), VertexCache::<K>::new()];
+        let mut storage = vec![0u16; 8192];
+        let (a, b) = storage.split_at_mut(4096);
+        let [ca, cb] = &mut caches;
+        let bins = [
+            fixel::Bins::<72>::new_cached(a, ca, &meshes[0], &mvp, &opts, W, H, rows).unwrap(),
+            fixel::Bins::<72>::new_cached(b, cb, &meshes[1], &mvp, &opts, W, H, rows).unwrap(),
+        ];
+        let mut px = vec![Rgb565::BLACK; W * H];
+        let mut depth = vec![0u16; W * H];
+        for y0 in (0..H).step_by(rows) {
+            let n = rows.min(H - y0);
+            if interleave && y0 == 2 * rows {
+                // Another draw with the sphere's cache: the floor, elsewhere.
+                let mut other = vec![Rgb565::BLACK; W * H];
+                let mut fb = Framebuffer::new(&mut other, W, H, W).unwrap();
+                draw_cached(&mut fb, &mut caches[1], &meshes[0], &mvp, &shader, &opts);
+            }
+            let (p, d) = (
+                &mut px[y0 * W..(y0 + n) * W],
+                &mut depth[y0 * W..(y0 + n) * W],
+            );
+            let mut fb = Framebuffer::band(p, W, H, W, y0, n)
+                .unwrap()
+                .with_depth(d)
+                .unwrap();
+            fb.clear(Rgb565::BLACK);
+            for ((m, bins), cache) in meshes.iter().zip(&bins).zip(&mut caches) {
+                fixel::draw_binned_cached(&mut fb, cache, m, &mvp, &shader, &opts, bins);
+            }
+        }
+        assert!(
+            px == full && depth == full_depth,
+            "bands of {rows} rows, {K}-entry caches, interleaved {interleave}"
+        );
+    }
+    for rows in [1, 7, 16] {
+        run::<FloatVertices, 512>(rows, false);
+        run::<fixel::mode::IntVertices, 512>(rows, false);
+        run::<FloatVertices, 16>(rows, false);
+        run::<FloatVertices, 512>(rows, true);
+        run::<fixel::mode::IntVertices, 16>(rows, true);
+    }
+}

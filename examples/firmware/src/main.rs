@@ -22,6 +22,7 @@ use fixel::Framebuffer;
 use fixel::mode::{FloatVertices, IntVertices, VertexPath};
 use fixel::{Mesh, VertexCache, internal::vertex::VertexStage};
 use fixel_scenes::frame::{self, Scenes, Summary};
+use fixel_scenes::sphere_floor::SceneCaches;
 
 const TIMER0: *mut u32 = 0x4000_0000 as *mut u32;
 
@@ -81,18 +82,21 @@ static mut BAND_FB: [Rgb565; W * BAND] = [BLACK; W * BAND];
 static mut BAND_DEPTH: [u16; W * BAND] = [0; W * BAND];
 /// Per-band triangle lists (not pixels): about 2.3 entries per triangle.
 static mut BINS: [u16; 4096] = [0; 4096];
+// The band draws' vertex caches: each vertex transformed once per frame.
+static mut CACHES: SceneCaches = SceneCaches::new();
 
 #[entry]
 fn main() -> ! {
     timer_start();
     // SAFETY: main runs once and nothing else touches these buffers.
-    let (fb_px, fb_depth, band_px, band_depth, bin_storage) = unsafe {
+    let (fb_px, fb_depth, band_px, band_depth, bin_storage, caches) = unsafe {
         (
             &mut *core::ptr::addr_of_mut!(FB),
             &mut *core::ptr::addr_of_mut!(DEPTH),
             &mut *core::ptr::addr_of_mut!(BAND_FB),
             &mut *core::ptr::addr_of_mut!(BAND_DEPTH),
             &mut *core::ptr::addr_of_mut!(BINS),
+            &mut *core::ptr::addr_of_mut!(CACHES),
         )
     };
     let t0 = ticks();
@@ -126,7 +130,7 @@ fn main() -> ! {
         // Bands of 16 rows through one 320x16 buffer, triangles binned once.
         let mut band = Summary::new();
         let t3 = ticks();
-        let Ok(bins) = scenes.bin(scene, &mut bin_storage[..], BAND) else {
+        let Ok(bins) = scenes.bin(scene, &mut bin_storage[..], caches, BAND) else {
             fail("bins")
         };
         let mut band_insns = insns(t3, ticks());
@@ -139,7 +143,7 @@ fn main() -> ! {
             };
             fb.clear(BLACK);
             let t3 = ticks();
-            scenes.draw_band(scene, &mut fb, &bins);
+            scenes.draw_band(scene, &mut fb, &bins, caches);
             band_insns += insns(t3, ticks());
             band.add(&band_px[..], &band_depth[..]);
         }

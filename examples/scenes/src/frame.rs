@@ -2,7 +2,7 @@
 //! geometry plus a material plus an interpolation mode, drawn at 320 x 240
 //! Rgb565 with a `u16` depth buffer, full frame or band by band.
 
-use crate::sphere_floor::{self, SceneBins, SphereFloor, TEX, TEXTURE};
+use crate::sphere_floor::{self, SceneBins, SceneCaches, SphereFloor, TEX, TEXTURE};
 use embedded_graphics_core::pixelcolor::{IntoStorage, Rgb565};
 use fixel::material::{Bilinear, Filtered, Hermite, Texture, Unfiltered};
 use fixel::mode::{FloatVertices, IntVertices};
@@ -135,35 +135,40 @@ impl Scenes {
     }
 
     /// Bins the triangles of `scene` (its vertex path) for bands of
-    /// `band_rows` rows.
+    /// `band_rows` rows, its vertices into `caches` for the bands' draws.
     pub fn bin<'s>(
         &self,
         scene: Scene,
         storage: &'s mut [u16],
+        caches: &mut SceneCaches,
         band_rows: usize,
     ) -> Result<SceneBins<'s>, fixel::Error> {
         if scene.int {
-            self.sphere_floor.bin::<IntVertices>(storage, band_rows)
+            self.sphere_floor
+                .bin::<IntVertices>(storage, caches, band_rows)
         } else {
-            self.sphere_floor.bin::<FloatVertices>(storage, band_rows)
+            self.sphere_floor
+                .bin::<FloatVertices>(storage, caches, band_rows)
         }
     }
 
-    /// Draws the band `fb` covers, walking only the triangles `bins` lists for it.
+    /// Draws the band `fb` covers, walking only the triangles `bins` lists
+    /// for it, with the vertices the binning left in `caches`.
     pub fn draw_band(
         &self,
         scene: Scene,
         fb: &mut Framebuffer<'_, Rgb565>,
         bins: &SceneBins<'_>,
+        caches: &mut SceneCaches,
     ) -> Stats {
-        self.draw_with(scene, fb, Some(bins))
+        self.draw_with(scene, fb, Some((bins, caches)))
     }
 
     fn draw_with(
         &self,
         scene: Scene,
         fb: &mut Framebuffer<'_, Rgb565>,
-        bins: Option<&SceneBins<'_>>,
+        mut bins: Option<(&SceneBins<'_>, &mut SceneCaches)>,
     ) -> Stats {
         let Ok(tex) = Texture::new(&TEXTURE[..], TEX, TEX) else {
             return Stats::default();
@@ -172,9 +177,13 @@ impl Scenes {
         let i = scene.interp;
         macro_rules! go {
             ($shader:expr) => {
-                match (bins, scene.int) {
-                    (Some(b), false) => sf.draw_band::<_, _, FloatVertices>(fb, &$shader, i, b),
-                    (Some(b), true) => sf.draw_band::<_, _, IntVertices>(fb, &$shader, i, b),
+                match (&mut bins, scene.int) {
+                    (Some((b, c)), false) => {
+                        sf.draw_band::<_, _, FloatVertices>(fb, &$shader, i, b, c)
+                    }
+                    (Some((b, c)), true) => {
+                        sf.draw_band::<_, _, IntVertices>(fb, &$shader, i, b, c)
+                    }
                     (None, false) => sf.draw::<_, _, FloatVertices>(fb, &$shader, i),
                     (None, true) => sf.draw::<_, _, IntVertices>(fb, &$shader, i),
                 }

@@ -6,7 +6,7 @@ use embedded_graphics_core::pixelcolor::Rgb565;
 use fixel::mode::{AnyDepth, VertexPath};
 use fixel::{
     Bins, Camera, Cull, DrawOptions, Error, Framebuffer, Interp, Mat4, MeshBuf, Shader, Stats,
-    draw, draw_binned,
+    VertexCache, draw, draw_binned_cached,
 };
 
 /// Screen width.
@@ -99,10 +99,13 @@ impl SphereFloor {
 
     /// Bins both meshes for bands of `band_rows` rows, in `storage` (about
     /// 3 entries per triangle is plenty for 16-row bands), with the vertex
-    /// path `V` the bands will be drawn with.
+    /// path `V` the bands will be drawn with; the vertices go into
+    /// `caches`, one per mesh, large enough that the bands' draws
+    /// transform none again.
     pub fn bin<'s, V: VertexPath>(
         &self,
         storage: &'s mut [u16],
+        caches: &mut SceneCaches,
         band_rows: usize,
     ) -> Result<SceneBins<'s>, Error> {
         let opts = Self::options::<V>(Interp::Perspective);
@@ -110,43 +113,52 @@ impl SphereFloor {
         let floor = self.floor.mesh()?;
         let sphere = self.sphere.mesh()?;
         let mvp = self.view_projection.mul(&self.sphere_model);
+        let vp = &self.view_projection;
         Ok(SceneBins {
-            floor: Bins::new(
+            floor: Bins::new_cached(
                 a,
+                &mut caches.floor,
                 &floor,
-                &self.view_projection,
+                vp,
                 &opts,
                 WIDTH,
                 HEIGHT,
                 band_rows,
             )?,
-            sphere: Bins::new(b, &sphere, &mvp, &opts, WIDTH, HEIGHT, band_rows)?,
+            sphere: Bins::new_cached(
+                b,
+                &mut caches.sphere,
+                &sphere,
+                &mvp,
+                &opts,
+                WIDTH,
+                HEIGHT,
+                band_rows,
+            )?,
         })
     }
 
-    /// Draws the triangles of `bins` that touch the band `fb` covers.
+    /// Draws the triangles of `bins` that touch the band `fb` covers, with
+    /// the vertices `caches` holds from the binning.
     pub fn draw_band<S: Shader<N, Color = Rgb565>, const N: usize, V: VertexPath>(
         &self,
         fb: &mut Framebuffer<'_, Rgb565>,
         shader: &S,
         interp: Interp,
         bins: &SceneBins<'_>,
+        caches: &mut SceneCaches,
     ) -> Stats {
         let opts = Self::options::<V>(interp);
         let mut stats = Stats::default();
         if let Ok(floor) = self.floor.mesh() {
-            stats += draw_binned(
-                fb,
-                &floor,
-                &self.view_projection,
-                shader,
-                &opts,
-                &bins.floor,
-            );
+            let vp = &self.view_projection;
+            let c = &mut caches.floor;
+            stats += draw_binned_cached(fb, c, &floor, vp, shader, &opts, &bins.floor);
         }
         if let Ok(sphere) = self.sphere.mesh() {
             let mvp = self.view_projection.mul(&self.sphere_model);
-            stats += draw_binned(fb, &sphere, &mvp, shader, &opts, &bins.sphere);
+            let c = &mut caches.sphere;
+            stats += draw_binned_cached(fb, c, &sphere, &mvp, shader, &opts, &bins.sphere);
         }
         stats
     }
@@ -170,6 +182,32 @@ impl SphereFloor {
             stats += draw(fb, &sphere, &mvp, shader, &opts);
         }
         stats
+    }
+}
+
+/// The post-transform caches of the scene's two meshes for band
+/// rendering: one entry per vertex at least (81 and 561), so a frame
+/// transforms each vertex once (41,968 bytes on a 32-bit core, a static in
+/// firmware).
+#[derive(Debug, Clone)]
+pub struct SceneCaches {
+    floor: VertexCache<128>,
+    sphere: VertexCache<1024>,
+}
+
+impl SceneCaches {
+    /// Empty caches.
+    pub const fn new() -> Self {
+        SceneCaches {
+            floor: VertexCache::new(),
+            sphere: VertexCache::new(),
+        }
+    }
+}
+
+impl Default for SceneCaches {
+    fn default() -> Self {
+        Self::new()
     }
 }
 

@@ -15,6 +15,9 @@
 //!   max - min of that varying over the three corners; see [`PROBE_REL`]);
 //! * `draw_binned` (bands through [`Bins`], aligned and not) and `draw` on
 //!   bands equal the full frame bit for bit, and their pixel counts add up;
+//!   the bins made with no cache of the caller's, with one per transform
+//!   (the bands reuse the binning's vertices; `draw_cached` in between
+//!   empties it) or with one shared by all transforms;
 //! * the embedded-graphics overlay (fill_solid, fill_contiguous, draw_iter)
 //!   drawn into every band assembles into the full frame's;
 //! * both vertex paths: each scene draws with `FloatVertices` or
@@ -60,7 +63,7 @@ use fixel::material::{
 use fixel::mode::IntVertices;
 use fixel::{
     Bins, Camera, Corner, Cull, DrawOptions, Flat, Framebuffer, Interp, Mat4, Mesh, MeshBuf,
-    Shader, Stats, VertexColor, draw, draw_binned,
+    Shader, Stats, VertexCache, VertexColor, draw, draw_binned, draw_binned_cached, draw_cached,
 };
 use fixel::{DEPTH_FAR, MAX_SCREEN};
 
@@ -143,6 +146,9 @@ const PROBE_ABS: i64 = 8;
 const PROBE_CLAMP: f64 = 1.0e9;
 /// Bands at most (the bins' capacity).
 const MAX_BANDS: usize = 64;
+/// Entries of the fuzzer's post-transform caches (meshes have more
+/// vertices or fewer: some kept, some transformed again).
+const FUZZ_CACHE: usize = 64;
 
 type Check = Result<(), String>;
 
@@ -571,6 +577,41 @@ impl Frame {
         }
     }
 
+    /// `draw_cached` with the frame's options and vertex path.
+    fn draw_cached<S: Shader<N, Color = Rgb565>, const N: usize>(
+        &self,
+        fb: &mut Framebuffer<'_, Rgb565>,
+        cache: &mut VertexCache<FUZZ_CACHE>,
+        mesh: &Mesh<'_>,
+        m: &Mat4,
+        shader: &S,
+    ) -> Stats {
+        if self.int {
+            let opts = self.opts.with_vertices(IntVertices);
+            draw_cached(fb, cache, mesh, m, shader, &opts)
+        } else {
+            draw_cached(fb, cache, mesh, m, shader, &self.opts)
+        }
+    }
+
+    /// `draw_binned_cached` with the frame's options and vertex path.
+    fn draw_binned_cached<S: Shader<N, Color = Rgb565>, const N: usize>(
+        &self,
+        fb: &mut Framebuffer<'_, Rgb565>,
+        cache: &mut VertexCache<FUZZ_CACHE>,
+        mesh: &Mesh<'_>,
+        m: &Mat4,
+        shader: &S,
+        b: &Bins<'_, MAX_BANDS>,
+    ) -> Stats {
+        if self.int {
+            let opts = self.opts.with_vertices(IntVertices);
+            draw_binned_cached(fb, cache, mesh, m, shader, &opts, b)
+        } else {
+            draw_binned_cached(fb, cache, mesh, m, shader, &self.opts, b)
+        }
+    }
+
     /// `draw_binned` with the frame's options and vertex path.
     fn draw_binned<S: Shader<N, Color = Rgb565>, const N: usize>(
         &self,
@@ -717,6 +758,14 @@ fn render<S: Shader<N, Color = Rgb565>, const N: usize>(
     let bands = h.div_ceil(band_rows);
     let per = bin_storage_len(mesh.len(), bands);
     let mut storage = vec![0u16; per * f.mvps.len()];
+    // The post-transform caches: none (Bins::new, draw_binned), one per
+    // transform (the bands reuse the binning's vertices) or one shared by
+    // all (each draw finds another's and empties it).
+    let cache_mode = r.pick(&[0u8, 1, 2]);
+    let mut caches: Vec<Box<VertexCache<FUZZ_CACHE>>> = (0..f.mvps.len())
+        .map(|_| Box::new(VertexCache::new()))
+        .collect();
+    let slot = |i: usize| if cache_mode == 2 { 0 } else { i };
     let bins: Vec<Bins<'_, MAX_BANDS>> = {
         // One Bins per transform, all from the same storage split in parts.
         let mut rest: &mut [u16] = &mut storage;
@@ -728,8 +777,16 @@ fn render<S: Shader<N, Color = Rgb565>, const N: usize>(
             rest = b;
         }
         let _ = rest;
-        for (m, part) in f.mvps.iter().zip(parts) {
-            let binned = if f.int {
+        for (i, (m, part)) in f.mvps.iter().zip(parts).enumerate() {
+            let cache = &mut *caches[slot(i)];
+            let binned = if cache_mode != 0 {
+                if f.int {
+                    let opts = f.opts.with_vertices(IntVertices);
+                    Bins::new_cached(part, cache, mesh, m, &opts, w, h, band_rows)
+                } else {
+                    Bins::new_cached(part, cache, mesh, m, &f.opts, w, h, band_rows)
+                }
+            } else if f.int {
                 Bins::new(
                     part,
                     mesh,
@@ -780,12 +837,15 @@ fn render<S: Shader<N, Color = Rgb565>, const N: usize>(
             if f.clear {
                 fb.clear(Rgb565::BLACK);
             }
-            for (m, b) in f.mvps.iter().zip(&bins) {
+            for (i, (m, b)) in f.mvps.iter().zip(&bins).enumerate() {
                 CURRENT.with(|c| c.set((*m, w, h)));
-                let s = if via_bins {
-                    f.draw_binned(&mut fb, mesh, m, shader, b)
-                } else {
-                    f.draw(&mut fb, mesh, m, shader)
+                let cache = &mut *caches[slot(i)];
+                let s = match (via_bins, cache_mode) {
+                    (true, 0) => f.draw_binned(&mut fb, mesh, m, shader, b),
+                    (true, _) => f.draw_binned_cached(&mut fb, cache, mesh, m, shader, b),
+                    (false, 0) => f.draw(&mut fb, mesh, m, shader),
+                    // (Empties the cache: the next bands transform again.)
+                    (false, _) => f.draw_cached(&mut fb, cache, mesh, m, shader),
                 };
                 band_pixels += s.pixels;
             }
