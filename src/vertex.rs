@@ -534,9 +534,15 @@ impl<'m, 'c, const K: usize, V: VertexPath> VertexStage<'m, 'c, K, V> {
             && cache.key == mesh_key::<V>(mesh)
             && bits(&cache.mvp) == bits(mvp)
             && (cache.vp.width, cache.vp.height) == (width as i32, height as i32);
-        if !keep {
-            return Self::start(mesh, mvp, width, height, cache, 0);
+        if keep {
+            Self::over(mesh, cache)
+        } else {
+            Self::start(mesh, mvp, width, height, cache, 0)
         }
+    }
+
+    /// The stage over `cache` as it is.
+    fn over(mesh: &Mesh<'m>, cache: &'c mut VertexCache<K>) -> Self {
         VertexStage {
             positions: mesh.positions(),
             cache,
@@ -559,11 +565,7 @@ impl<'m, 'c, const K: usize, V: VertexPath> VertexStage<'m, 'c, K, V> {
         cache.key = mesh_key::<V>(mesh);
         cache.frame = frame;
         V::prepare(&mut cache.xf, mvp, mesh);
-        VertexStage {
-            positions: mesh.positions(),
-            cache,
-            path: core::marker::PhantomData,
-        }
+        Self::over(mesh, cache)
     }
 
     /// The viewport.

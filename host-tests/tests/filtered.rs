@@ -25,6 +25,19 @@ impl Rng {
     }
 }
 
+/// `n` random Rgb565 texels.
+fn texels565(r: &mut Rng, n: usize) -> Vec<Rgb565> {
+    (0..n)
+        .map(|_| {
+            Rgb565::new(
+                r.next() as u8 & 31,
+                r.next() as u8 & 63,
+                r.next() as u8 & 31,
+            )
+        })
+        .collect()
+}
+
 fn ref_wrap(w: Wrap) -> reference::Wrap {
     match w {
         Wrap::Repeat => reference::Wrap::Repeat,
@@ -75,15 +88,7 @@ fn max_error<C: Texel, F: Filter>(
 #[test]
 fn filtered_is_within_0_65_units_of_the_exact_filter() {
     let mut r = Rng(7);
-    let rgb565: Vec<Rgb565> = (0..8 * 8)
-        .map(|_| {
-            Rgb565::new(
-                r.next() as u8 & 31,
-                r.next() as u8 & 63,
-                r.next() as u8 & 31,
-            )
-        })
-        .collect();
+    let rgb565 = texels565(&mut r, 8 * 8);
     let odd565: Vec<Rgb565> = rgb565[..15].to_vec();
     let rgb888: Vec<Rgb888> = (0..4 * 2)
         .map(|_| Rgb888::new(r.next() as u8, r.next() as u8, r.next() as u8))
@@ -134,15 +139,7 @@ fn frames<F: Filter>(interp: Interp) -> (Vec<Rgb565>, Vec<Rgb888>) {
     const W: usize = 96;
     const H: usize = 72;
     let mut r = Rng(11);
-    let texels: Vec<Rgb565> = (0..32 * 32)
-        .map(|_| {
-            Rgb565::new(
-                r.next() as u8 & 31,
-                r.next() as u8 & 63,
-                r.next() as u8 & 31,
-            )
-        })
-        .collect();
+    let texels = texels565(&mut r, 32 * 32);
     let sampler = Sampler::new(Texture::new(&texels, 32, 32).unwrap());
     let mut sphere = MeshBuf::<289, 512>::new();
     sphere.add_uv_sphere(16, 16, [2.0, 1.0]).unwrap();

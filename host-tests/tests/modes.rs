@@ -160,6 +160,30 @@ fn no_depth_ignores_the_depth_buffer() {
     assert!(differ > 50, "{differ} pixels differ");
 }
 
+/// A frame drawn band by band, `rows` rows each: `draw(fb, y0)` draws the
+/// band that starts at row `y0` into `fb` (cleared, with depth).
+fn in_bands(
+    rows: usize,
+    mut draw: impl FnMut(&mut Framebuffer<'_, Rgb565>, usize),
+) -> (Vec<Rgb565>, Vec<u16>) {
+    let mut px = vec![Rgb565::BLACK; W * H];
+    let mut depth = vec![0u16; W * H];
+    for y0 in (0..H).step_by(rows) {
+        let n = rows.min(H - y0);
+        let (p, d) = (
+            &mut px[y0 * W..(y0 + n) * W],
+            &mut depth[y0 * W..(y0 + n) * W],
+        );
+        let mut fb = Framebuffer::band(p, W, H, W, y0, n)
+            .unwrap()
+            .with_depth(d)
+            .unwrap();
+        fb.clear(Rgb565::BLACK);
+        draw(&mut fb, y0);
+    }
+    (px, depth)
+}
+
 #[test]
 fn bands_with_near_clipped_triangles_equal_the_full_frame() {
     // Binning clips a triangle that needs it and lists it only in the bands
@@ -170,8 +194,6 @@ fn bands_with_near_clipped_triangles_equal_the_full_frame() {
     let (full, full_depth, _) = render(true, |fb, m, mvp| draw(fb, m, mvp, &shader, &opts));
     let (sphere, floor, mvp) = scene();
     for rows in [1, 5, 8, 16] {
-        let mut px = vec![Rgb565::BLACK; W * H];
-        let mut depth = vec![0u16; W * H];
         let meshes = [floor.mesh().unwrap(), sphere.mesh().unwrap()];
         let mut storage = vec![0u16; 8192];
         let (a, b) = storage.split_at_mut(4096);
@@ -186,25 +208,15 @@ fn bands_with_near_clipped_triangles_equal_the_full_frame() {
             }
         };
         let bins = [bin(a, &meshes[0]), bin(b, &meshes[1])];
-        for y0 in (0..H).step_by(rows) {
-            let n = rows.min(H - y0);
-            let (p, d) = (
-                &mut px[y0 * W..(y0 + n) * W],
-                &mut depth[y0 * W..(y0 + n) * W],
-            );
-            let mut fb = Framebuffer::band(p, W, H, W, y0, n)
-                .unwrap()
-                .with_depth(d)
-                .unwrap();
-            fb.clear(Rgb565::BLACK);
+        let (px, depth) = in_bands(rows, |fb, _| {
             for (m, bins) in meshes.iter().zip(&bins) {
                 if cached {
-                    fixel::draw_binned_cached(&mut fb, &mut cache, m, &mvp, &shader, &opts, bins);
+                    fixel::draw_binned_cached(fb, &mut cache, m, &mvp, &shader, &opts, bins);
                 } else {
-                    fixel::draw_binned(&mut fb, m, &mvp, &shader, &opts, bins);
+                    fixel::draw_binned(fb, m, &mvp, &shader, &opts, bins);
                 }
             }
-        }
+        });
         assert!(px == full && depth == full_depth, "bands of {rows} rows");
     }
 }
@@ -231,29 +243,17 @@ fn bands_reusing_the_binning_caches_equal_the_full_frame() {
             fixel::Bins::<72>::new_cached(a, ca, &meshes[0], &mvp, &opts, W, H, rows).unwrap(),
             fixel::Bins::<72>::new_cached(b, cb, &meshes[1], &mvp, &opts, W, H, rows).unwrap(),
         ];
-        let mut px = vec![Rgb565::BLACK; W * H];
-        let mut depth = vec![0u16; W * H];
-        for y0 in (0..H).step_by(rows) {
-            let n = rows.min(H - y0);
+        let (px, depth) = in_bands(rows, |fb, y0| {
             if interleave && y0 == 2 * rows {
                 // Another draw with the sphere's cache: the floor, elsewhere.
                 let mut other = vec![Rgb565::BLACK; W * H];
                 let mut fb = Framebuffer::new(&mut other, W, H, W).unwrap();
                 draw_cached(&mut fb, &mut caches[1], &meshes[0], &mvp, &shader, &opts);
             }
-            let (p, d) = (
-                &mut px[y0 * W..(y0 + n) * W],
-                &mut depth[y0 * W..(y0 + n) * W],
-            );
-            let mut fb = Framebuffer::band(p, W, H, W, y0, n)
-                .unwrap()
-                .with_depth(d)
-                .unwrap();
-            fb.clear(Rgb565::BLACK);
             for ((m, bins), cache) in meshes.iter().zip(&bins).zip(&mut caches) {
-                fixel::draw_binned_cached(&mut fb, cache, m, &mvp, &shader, &opts, bins);
+                fixel::draw_binned_cached(fb, cache, m, &mvp, &shader, &opts, bins);
             }
-        }
+        });
         assert!(
             px == full && depth == full_depth,
             "bands of {rows} rows, {K}-entry caches, interleaved {interleave}"

@@ -11,6 +11,26 @@ use super::texture::{FILTERED_FRAC_BITS, TEXEL_FRAC_BITS, Texel, TexelCoord, rgb
 use crate::formats::{DEPTH_FINE_BITS, DepthFine, MODULATION_FRAC_BITS, Step};
 use crate::{Corner, Shader};
 
+/// Runs `body` with `table` as an array of `2^(2 L)` texels and `L` a
+/// constant, when the table is square with `L` (log2 of its side) one of
+/// 5 to 8: the span loops' masks are then constants.
+macro_rules! square_tables {
+    ($table:expr, $lw:expr, $lh:expr, $C:ty, |$t:ident, $L:ident| $body:block) => {
+        square_tables!(@sizes $table, $lw, $lh, $C, $t, $L, $body, 5, 6, 7, 8)
+    };
+    (@sizes $table:expr, $lw:expr, $lh:expr, $C:ty, $t:ident, $L:ident, $body:block, $($l:literal),*) => {
+        match ($lw, $lh) {
+            $(($l, $l) => {
+                if let Ok($t) = <&[$C; 1 << (2 * $l)]>::try_from($table) {
+                    const $L: u32 = $l;
+                    $body
+                }
+            })*
+            _ => {}
+        }
+    };
+}
+
 /// A filtered texture at the interpolated uv, in any output colour `O`.
 /// Varyings: `[s', t']` in [`TexelCoord`].
 ///
@@ -180,33 +200,19 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
         let Some(last) = table.len().checked_sub(1) else {
             return nearest_span_general::<C, DEPTH>(self, pixels, depth, var, step, z, dz);
         };
-        // 20.12 -> 16.16 (wrapping), half a 2^-12 unit up as the provided loop rounds.
-        let texel_frac = 16 - TEXEL_FRAC_BITS;
-        let start = |v: i32| ((v as u32) << texel_frac).wrapping_add(1 << (texel_frac - 1));
-        let (u, v) = (start(var[0]), start(var[1]));
-        let (du, dv) = ((step[0] >> 28) as u32, (step[1] >> 28) as u32);
+        let ((u, v), (du, dv)) = texel_steps(var, step);
         // The common square sizes with their masks as constants: the texel
         // is two bit-field extracts, an `or` and a load, and the loop keeps
         // everything in registers. (Not on ARMv6-M, whose eight low
         // registers spill either way: there they would only add code.)
-        macro_rules! sized {
-            ($($l:literal),*) => {
-                match (lw, lh) {
-                    $(($l, $l) => {
-                        if let Ok(table) = <&[C; 1 << (2 * $l)]>::try_from(table) {
-                            let texel = |u: u32, v: u32| {
-                                let i = ((v >> 16) & ((1 << $l) - 1)) << $l | ((u >> 16) & ((1 << $l) - 1));
-                                table.get(i as usize).copied().unwrap_or(t.fallback)
-                            };
-                            return nearest_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
-                        }
-                    })*
-                    _ => {}
-                }
-            };
-        }
         if cfg!(not(fixel_mul16)) {
-            sized!(5, 6, 7, 8);
+            square_tables!(table, lw, lh, C, |table, L| {
+                let texel = |u: u32, v: u32| {
+                    let i = ((v >> 16) & ((1 << L) - 1)) << L | ((u >> 16) & ((1 << L) - 1));
+                    table.get(i as usize).copied().unwrap_or(t.fallback)
+                };
+                return nearest_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
+            });
         }
         let mw = (1u32 << lw) - 1;
         if lw + lh <= 16 {
@@ -328,11 +334,8 @@ impl<C: Texel, F: Filter> Shader<2> for Filtered<'_, C, F> {
         else {
             return filtered_span_general::<C, F, DEPTH>(self, pixels, depth, var, step, z, dz);
         };
-        let texel_frac = 16 - TEXEL_FRAC_BITS;
-        let start = |v: i32| ((v as u32) << texel_frac).wrapping_add(1 << (texel_frac - 1));
-        let (u, v) = (start(var[0]), start(var[1]));
-        let (du, dv) = ((step[0] >> 28) as u32, (step[1] >> 28) as u32);
-        let frac = |x: u32| F::weight((x >> texel_frac) & ((1 << TEXEL_FRAC_BITS) - 1));
+        let ((u, v), (du, dv)) = texel_steps(var, step);
+        let frac = |x: u32| F::weight((x >> TEXEL16_SHIFT) & ((1 << TEXEL_FRAC_BITS) - 1));
         // The four texels of a table whose columns are the low `lw` bits of
         // an index (mask `mw`) and whose rows are the rest (mask `rows`).
         macro_rules! texel {
@@ -348,23 +351,12 @@ impl<C: Texel, F: Filter> Shader<2> for Filtered<'_, C, F> {
         }
         // The common square sizes with their masks as constants, which
         // frees three registers of the loop (not on ARMv6-M: see Unfiltered).
-        macro_rules! sized {
-            ($($l:literal),*) => {
-                match (lw, lh) {
-                    $(($l, $l) => {
-                        if let Ok(table) = <&[C; 1 << (2 * $l)]>::try_from(table) {
-                            const MW: u32 = (1 << $l) - 1;
-                            const ROWS: u32 = MW << $l;
-                            let texel = texel!(table, $l, MW, ROWS, (1usize << (2 * $l)) - 1);
-                            return nearest_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
-                        }
-                    })*
-                    _ => {}
-                }
-            };
-        }
         if cfg!(not(fixel_mul16)) {
-            sized!(5, 6, 7, 8);
+            square_tables!(table, lw, lh, C, |table, L| {
+                const MW: u32 = (1 << L) - 1;
+                let texel = texel!(table, L, MW, MW << L, (1usize << (2 * L)) - 1);
+                return nearest_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
+            });
         }
         let mw = (1u32 << lw) - 1;
         let rows = last as u32 & !mw;
@@ -386,6 +378,23 @@ fn filtered_span_general<C: Texel, F: Filter, const DEPTH: bool>(
     dz: i32,
 ) {
     crate::shader::shade_span_each::<_, 2, DEPTH>(shader, pixels, depth, var, step, z, dz);
+}
+
+/// From [`TexelCoord`] (20.12) to the span loops' 16.16 texels.
+const TEXEL16_SHIFT: u32 = 16 - TEXEL_FRAC_BITS;
+
+/// The span loops' start and step in 16.16 texels (wrapping), from the
+/// varyings `var` (20.12) and their 32.32 steps: the start half a 2^-12
+/// unit up, as the provided loop rounds, the step keeping 16 of the 32.32
+/// step's fraction bits.
+#[inline(always)]
+fn texel_steps(var: [i32; 2], step: [Step; 2]) -> ((u32, u32), (u32, u32)) {
+    let start = |v: i32| ((v as u32) << TEXEL16_SHIFT).wrapping_add(1 << (TEXEL16_SHIFT - 1));
+    let per_pixel = |s: Step| (s >> (32 - TEXEL16_SHIFT)) as u32;
+    (
+        (start(var[0]), start(var[1])),
+        (per_pixel(step[0]), per_pixel(step[1])),
+    )
 }
 
 /// The pow2 span loop of [`Unfiltered`] and [`Filtered`]: `texel(u, v)` at
