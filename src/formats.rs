@@ -159,6 +159,33 @@ pub fn recip_norm(x: u32) -> u32 {
     y << 1
 }
 
+/// [`recip_norm`] with its first Newton step in 16-bit arithmetic (two
+/// 16 x 16-bit products, where ARMv6-M would build two 32 x 32 -> 64-bit
+/// ones from eight): within 11 units of the exact quotient (checked for
+/// every `x` in `[2^31, 2^32)`; its intermediate products never exceed
+/// 2^32), the knots' reciprocal.
+///
+/// ```
+/// let x = 3_000_000_000u32;
+/// let r = fixel::formats::recip_knot(x) as u64;
+/// let exact = (1u64 << 63) / x as u64;
+/// assert!(r.abs_diff(exact) <= 11);
+/// ```
+#[inline(always)]
+pub fn recip_knot(x: u32) -> u32 {
+    let x = x | 0x8000_0000;
+    // y0 ~ 2^62 / x in 2.30, within the seed's 2^-8.
+    let y0 = RECIP_SEED[((x >> 24) & 0x7f) as usize];
+    // The first step on 16-bit halves: x y0 ~ 2^31, e ~ (2 - x y0) 2^15.
+    let (x16, y16) = (x >> 16, y0 >> 15);
+    let e16 = 0u32.wrapping_sub(x16.wrapping_mul(y16)) >> 16;
+    let y1 = y16.wrapping_mul(e16);
+    // The second in 32 bits, as recip_norm's.
+    let xy = (mul_uu(x, y1) >> 32) as u32;
+    let e = (1u32 << 31).wrapping_sub(xy);
+    ((mul_uu(y1, e) >> 30) as u32) << 1
+}
+
 /// `a * b`, exact: one `smull` where the core has a 32 x 32 -> 64-bit
 /// multiply; on ARMv6-M (`MULS` only) four 16 x 16-bit products, where the
 /// compiler would otherwise call a 64 x 64-bit library routine.
@@ -618,6 +645,23 @@ mod tests {
             for s in [0, 1, 7, 16, 29, 31] {
                 assert_eq!(shr_short_halves(a, s), a >> s);
             }
+        }
+    }
+
+    #[test]
+    fn recip_knot_is_within_11_units() {
+        // (Checked for every x in [2^31, 2^32) offline; here every 2048th,
+        // the ends and the seed table's interval ends.)
+        let mut xs: std::vec::Vec<u32> = (0..1u32 << 20).map(|i| (1 << 31) | (i << 11)).collect();
+        xs.extend([u32::MAX, 1 << 31, (1 << 31) + 1]);
+        xs.extend((0..128u32).flat_map(|i| {
+            let b = (1u32 << 31) | (i << 24);
+            [b, b.wrapping_sub(1) | (1 << 31), b | 0xFF_FFFF]
+        }));
+        for x in xs {
+            let exact = (1u64 << 63) / u64::from(x);
+            let r = u64::from(recip_knot(x));
+            assert!(r.abs_diff(exact) <= 11, "{x:#x}: {r} vs {exact}");
         }
     }
 

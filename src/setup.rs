@@ -19,7 +19,7 @@
 use crate::formats::{
     ATTR_BITS, ATTR_ONE, BARY_BITS, Bary, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS,
     PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz64, mul_ii, mul_iu, mul_wrapping,
-    recip_norm, shr_low32_short,
+    recip_knot, shr_low32_short,
 };
 use crate::mode::{FloatVertices, VertexPath};
 use crate::vertex::{Viewport, WinVertex};
@@ -591,8 +591,8 @@ impl<const N: usize> Triangle<N> {
             let s = 34u32.wrapping_sub(clz64(p[2] as u64)) & 31;
             let den = (shr_low32_short(p[2], s) as u32 & ((1 << 30) - 1)) | 1 << 29;
             let (p1, p2) = (shr_low32_short(p[0], s), shr_low32_short(p[1], s));
-            // 2^61 / (4 den) = 2^59 / den, in (2^29, 2^30].
-            let r = (recip_norm(den << 2) >> 2) as i32;
+            // 2^61 / (4 den) = 2^59 / den, in (2^29, 2^30] (within 3 units).
+            let r = (recip_knot(den << 2) >> 2) as i32;
             // The weights P_k / Q in 2.30: p_k r / 2^29 (|p_k r| < 2^60 on
             // the triangle).
             let l1: Bary = shr_low32_short(mul_ii(p1, r), 29);
