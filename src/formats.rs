@@ -162,8 +162,8 @@ pub fn recip_norm(x: u32) -> u32 {
 /// [`recip_norm`] with its first Newton step in 16-bit arithmetic (two
 /// 16 x 16-bit products, where ARMv6-M would build two 32 x 32 -> 64-bit
 /// ones from eight): within 11 units of the exact quotient (checked for
-/// every `x` in `[2^31, 2^32)`; its intermediate products never exceed
-/// 2^32), the knots' reciprocal.
+/// every `x` in `[2^31, 2^32)` by the ignored test `every_reciprocal`), the
+/// knots' reciprocal.
 ///
 /// ```
 /// let x = 3_000_000_000u32;
@@ -648,10 +648,23 @@ mod tests {
         }
     }
 
+    /// Every input of the knots' reciprocal and of the one it shortens:
+    /// `cargo test --release -p fixel -- --ignored every_reciprocal` (about
+    /// 10 s): recip_norm within 4 units of `2^63 / x`, recip_knot within 11.
+    #[test]
+    #[ignore = "2^31 inputs: run in release"]
+    fn every_reciprocal() {
+        for x in (1u64 << 31..1 << 32).map(|x| x as u32) {
+            let exact = (1u64 << 63) / u64::from(x);
+            assert!(u64::from(recip_norm(x)).abs_diff(exact) <= 4, "{x:#x}");
+            assert!(u64::from(recip_knot(x)).abs_diff(exact) <= 11, "{x:#x}");
+        }
+    }
+
     #[test]
     fn recip_knot_is_within_11_units() {
-        // (Checked for every x in [2^31, 2^32) offline; here every 2048th,
-        // the ends and the seed table's interval ends.)
+        // (Every x in `every_reciprocal`, ignored; here every 2048th, the
+        // ends and the seed table's interval ends.)
         let mut xs: std::vec::Vec<u32> = (0..1u32 << 20).map(|i| (1 << 31) | (i << 11)).collect();
         xs.extend([u32::MAX, 1 << 31, (1 << 31) + 1]);
         xs.extend((0..128u32).flat_map(|i| {
