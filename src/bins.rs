@@ -14,7 +14,7 @@ use crate::mode::{DepthMode, Interpolation, VertexPath};
 use crate::render::{DrawOptions, Stats, draw_triangles};
 use crate::setup::{Cull, bounds_unchecked};
 use crate::target::MAX_SCREEN;
-use crate::vertex::{CACHE, Corners, VertexCache, VertexStage, fan};
+use crate::vertex::{CACHE, CacheView, Corners, VertexCache, VertexStage, fan};
 use crate::{Error, Framebuffer, Mat4, Mesh, Shader};
 
 /// Per-band triangle lists of one draw call, in caller-supplied storage,
@@ -108,6 +108,31 @@ impl<'s, const B: usize> Bins<'s, B> {
         height: usize,
         band_rows: usize,
     ) -> Result<Self, Error> {
+        let cull = opts.cull;
+        Self::bin::<V>(
+            storage,
+            cache.view(),
+            mesh,
+            mvp,
+            cull,
+            width,
+            height,
+            band_rows,
+        )
+    }
+
+    /// [`Bins::new_cached`] over a cache of any size: one copy per vertex path.
+    #[allow(clippy::too_many_arguments)]
+    fn bin<V: VertexPath>(
+        storage: &'s mut [u16],
+        cache: CacheView<'_>,
+        mesh: &Mesh<'_>,
+        mvp: &Mat4,
+        cull: Cull,
+        width: usize,
+        height: usize,
+        band_rows: usize,
+    ) -> Result<Self, Error> {
         if width == 0 || height == 0 || band_rows == 0 {
             return Err(Error::ZeroSize);
         }
@@ -129,10 +154,10 @@ impl<'s, const B: usize> Bins<'s, B> {
                 capacity: 1 << 16,
             });
         }
-        let (mut stage, frame) = VertexStage::<K, V>::for_frame(mesh, mvp, width, height, cache);
+        let (mut stage, frame) = VertexStage::<V>::for_frame(mesh, mvp, width, height, cache);
         let mut counts = [0u32; B];
         for t in 0..mesh.len() {
-            if let Some((b0, b1)) = band_range(&mut stage, mesh, t, opts.cull, height, band_rows) {
+            if let Some((b0, b1)) = band_range(&mut stage, mesh, t, cull, height, band_rows) {
                 for c in &mut counts[b0..=b1] {
                     *c += 1;
                 }
@@ -155,7 +180,7 @@ impl<'s, const B: usize> Bins<'s, B> {
             ends[k] = acc;
         }
         for t in 0..mesh.len() {
-            if let Some((b0, b1)) = band_range(&mut stage, mesh, t, opts.cull, height, band_rows) {
+            if let Some((b0, b1)) = band_range(&mut stage, mesh, t, cull, height, band_rows) {
                 for f in &mut fill[b0..=b1] {
                     if let Some(slot) = storage.get_mut(*f as usize) {
                         *slot = t as u16;
@@ -239,8 +264,8 @@ pub const fn band_count(height: usize, band_rows: usize) -> usize {
 /// (outside one clip plane, culled, or covering no pixel row). A triangle
 /// that needs clipping is clipped here as the draw will clip it, and given
 /// the bands of its pieces' rows.
-fn band_range<const K: usize, V: VertexPath>(
-    stage: &mut VertexStage<'_, '_, K, V>,
+fn band_range<V: VertexPath>(
+    stage: &mut VertexStage<'_, '_, V>,
     mesh: &Mesh<'_>,
     t: usize,
     cull: Cull,
@@ -270,8 +295,8 @@ fn band_range<const K: usize, V: VertexPath>(
 /// The rows the pieces of a clipped triangle cover (the render stage's
 /// clipping and fan, on positions alone: the same bits), or `None`.
 #[inline(never)]
-fn clipped_rows<const K: usize, V: VertexPath>(
-    stage: &VertexStage<'_, '_, K, V>,
+fn clipped_rows<V: VertexPath>(
+    stage: &VertexStage<'_, '_, V>,
     idx: [u16; 3],
     codes: [u8; 3],
     cull: Cull,
@@ -367,12 +392,12 @@ where
     let (y0, rows) = (fb.y0(), fb.rows());
     let aligned = y0 % bins.band_rows == 0 && rows <= bins.band_rows;
     if !aligned {
-        return draw_triangles(fb, cache, mesh, mvp, shader, opts, 0..mesh.len(), 0);
+        return draw_triangles(fb, cache.view(), mesh, mvp, shader, opts, 0..mesh.len(), 0);
     }
     let list = bins.band(y0 / bins.band_rows);
     draw_triangles(
         fb,
-        cache,
+        cache.view(),
         mesh,
         mvp,
         shader,

@@ -7,7 +7,9 @@ use crate::mesh::MeshTriangle;
 use crate::mode::{AnyDepth, DepthMode, FloatVertices, Interpolation, VertexPath};
 use crate::setup::{Bounds, Cull, Skip, bounds_unchecked, setup_unchecked, weights};
 use crate::span::{Interp, raster};
-use crate::vertex::{CACHE, Corners, VertexCache, VertexStage, Viewport, WinVertex, fan};
+use crate::vertex::{
+    CACHE, CacheView, Corners, VertexCache, VertexStage, Viewport, WinVertex, fan,
+};
 use crate::{Framebuffer, Mat4, Mesh, Shader};
 
 /// Options of a draw call, fixed for all its triangles. `I` and `D` choose
@@ -151,7 +153,7 @@ where
     S: Shader<N>,
 {
     let mut cache = VertexCache::<CACHE>::new();
-    draw_triangles(fb, &mut cache, mesh, mvp, shader, opts, 0..mesh.len(), 0)
+    draw_triangles(fb, cache.view(), mesh, mvp, shader, opts, 0..mesh.len(), 0)
 }
 
 /// [`draw`] with the caller's post-transform cache, for small stacks: the
@@ -197,7 +199,7 @@ pub fn draw_cached<
 where
     S: Shader<N>,
 {
-    draw_triangles(fb, cache, mesh, mvp, shader, opts, 0..mesh.len(), 0)
+    draw_triangles(fb, cache.view(), mesh, mvp, shader, opts, 0..mesh.len(), 0)
 }
 
 /// Draws the listed triangles of `mesh`, in order; `frame` is the number
@@ -206,9 +208,9 @@ where
 /// pipeline's entry.
 #[inline(never)]
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn draw_triangles<S, const N: usize, I, D, V, const K: usize>(
+pub(crate) fn draw_triangles<S, const N: usize, I, D, V>(
     fb: &mut Framebuffer<'_, S::Color>,
-    cache: &mut VertexCache<K>,
+    cache: CacheView<'_>,
     mesh: &Mesh<'_>,
     mvp: &Mat4,
     shader: &S,
@@ -231,16 +233,16 @@ where
     match D::FIXED {
         Some(true) if !fb.has_depth() => Stats::default(),
         Some(true) => {
-            draw_mesh::<S, N, I, V, true, K>(fb, cache, mesh, mvp, shader, &opts, triangles, frame)
+            draw_mesh::<S, N, I, V, true>(fb, cache, mesh, mvp, shader, &opts, triangles, frame)
         }
         Some(false) => {
-            draw_mesh::<S, N, I, V, false, K>(fb, cache, mesh, mvp, shader, &opts, triangles, frame)
+            draw_mesh::<S, N, I, V, false>(fb, cache, mesh, mvp, shader, &opts, triangles, frame)
         }
         None if fb.has_depth() => {
-            draw_mesh::<S, N, I, V, true, K>(fb, cache, mesh, mvp, shader, &opts, triangles, frame)
+            draw_mesh::<S, N, I, V, true>(fb, cache, mesh, mvp, shader, &opts, triangles, frame)
         }
         None => {
-            draw_mesh::<S, N, I, V, false, K>(fb, cache, mesh, mvp, shader, &opts, triangles, frame)
+            draw_mesh::<S, N, I, V, false>(fb, cache, mesh, mvp, shader, &opts, triangles, frame)
         }
     }
 }
@@ -256,9 +258,9 @@ fn band_of<C: embedded_graphics_core::pixelcolor::PixelColor>(
 /// of one shader and mode, and its frame stays small.
 #[inline(never)]
 #[allow(clippy::too_many_arguments)]
-fn draw_mesh<S, const N: usize, I, V, const DEPTH: bool, const K: usize>(
+fn draw_mesh<S, const N: usize, I, V, const DEPTH: bool>(
     fb: &mut Framebuffer<'_, S::Color>,
-    cache: &mut VertexCache<K>,
+    cache: CacheView<'_>,
     mesh: &Mesh<'_>,
     mvp: &Mat4,
     shader: &S,
@@ -272,7 +274,7 @@ where
     V: VertexPath,
 {
     let (w, h) = (fb.width(), fb.screen_height());
-    let mut stage = VertexStage::<K, V>::resume(mesh, mvp, w, h, cache, frame);
+    let mut stage = VertexStage::<V>::resume(mesh, mvp, w, h, cache, frame);
     let vp = *stage.viewport();
     let band = band_of(fb);
     let mut stats = Stats::default();
@@ -285,7 +287,7 @@ where
                 continue;
             }
             Corners::Clip(codes) => {
-                clipped::<S, N, I, V, DEPTH, K>(fb, &stage, &t, codes, shader, opts, &mut stats);
+                clipped::<S, N, I, V, DEPTH>(fb, &stage, &t, codes, shader, opts, &mut stats);
                 continue;
             }
             Corners::Window(w) => w,
@@ -322,16 +324,9 @@ fn varyings<S: Shader<N>, const N: usize>(shader: &S, t: &MeshTriangle<'_>) -> [
 /// (and its buffers off the main loop's stack frame): few triangles need it.
 #[cold]
 #[inline(never)]
-fn clipped<
-    S: Shader<N>,
-    const N: usize,
-    I: Interpolation,
-    V: VertexPath,
-    const DEPTH: bool,
-    const K: usize,
->(
+fn clipped<S: Shader<N>, const N: usize, I: Interpolation, V: VertexPath, const DEPTH: bool>(
     fb: &mut Framebuffer<'_, S::Color>,
-    stage: &VertexStage<'_, '_, K, V>,
+    stage: &VertexStage<'_, '_, V>,
     t: &MeshTriangle<'_>,
     codes: [u8; 3],
     shader: &S,

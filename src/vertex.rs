@@ -414,6 +414,13 @@ pub enum Corners {
 /// ```
 #[derive(Debug, Clone)]
 pub struct VertexCache<const K: usize = CACHE> {
+    state: CacheState,
+    slots: [Slot; K],
+}
+
+/// What a [`VertexCache`] knows besides its entries.
+#[derive(Debug, Clone)]
+struct CacheState {
     mvp: Mat4,
     xf: IntTransform,
     vp: Viewport,
@@ -424,8 +431,22 @@ pub struct VertexCache<const K: usize = CACHE> {
     /// The binning pass that filled it (0: none), and the last one given.
     frame: u32,
     frames: u32,
-    tags: [u32; K],
-    entries: [Transformed; K],
+}
+
+/// A [`VertexCache`] of any size, as the pipeline works on it: one copy of
+/// the pipeline serves every cache size.
+pub struct CacheView<'c> {
+    state: &'c mut CacheState,
+    /// A power of two of them.
+    slots: &'c mut [Slot],
+}
+
+/// One entry of a [`VertexCache`]: the vertex index it holds (`u32::MAX`:
+/// none) and the vertex.
+#[derive(Debug, Clone, Copy)]
+struct Slot {
+    tag: u32,
+    v: Transformed,
 }
 
 impl<const K: usize> VertexCache<K> {
@@ -438,15 +459,24 @@ impl<const K: usize> VertexCache<K> {
     pub const fn new() -> Self {
         let () = Self::POWER_OF_TWO;
         VertexCache {
-            mvp: Mat4::IDENTITY,
-            xf: IntTransform::EMPTY,
-            vp: Viewport::new(1, 1),
-            planes: Planes::new(1, 1),
-            key: [0; 4],
-            frame: 0,
-            frames: 0,
-            tags: [u32::MAX; K],
-            entries: [Transformed { code: 0, win: None }; K],
+            state: CacheState {
+                mvp: Mat4::IDENTITY,
+                xf: IntTransform::EMPTY,
+                vp: Viewport::new(1, 1),
+                planes: Planes::new(1, 1),
+                key: [0; 4],
+                frame: 0,
+                frames: 0,
+            },
+            slots: [EMPTY; K],
+        }
+    }
+
+    /// The cache without its size, for the pipeline.
+    pub(crate) fn view(&mut self) -> CacheView<'_> {
+        CacheView {
+            state: &mut self.state,
+            slots: &mut self.slots,
         }
     }
 }
@@ -456,6 +486,12 @@ impl<const K: usize> Default for VertexCache<K> {
         Self::new()
     }
 }
+
+/// A slot that holds no vertex.
+const EMPTY: Slot = Slot {
+    tag: u32::MAX,
+    v: Transformed { code: 0, win: None },
+};
 
 /// What a cache's entries are made from: the mesh's position table (its
 /// address and length) and the vertex path.
@@ -473,13 +509,13 @@ fn mesh_key<V: VertexPath>(mesh: &Mesh<'_>) -> [u32; 4] {
 
 /// The vertex stage of one draw call, over a caller's [`VertexCache`], in
 /// the arithmetic of `V`.
-pub struct VertexStage<'m, 'c, const K: usize = CACHE, V: VertexPath = FloatVertices> {
+pub struct VertexStage<'m, 'c, V: VertexPath = FloatVertices> {
     positions: &'m [[f32; 3]],
-    cache: &'c mut VertexCache<K>,
+    cache: CacheView<'c>,
     path: core::marker::PhantomData<V>,
 }
 
-impl<'m, 'c, const K: usize, V: VertexPath> VertexStage<'m, 'c, K, V> {
+impl<'m, 'c, V: VertexPath> VertexStage<'m, 'c, V> {
     /// The stage for `mesh` under `mvp` on a `width x height` screen,
     /// emptying `cache`.
     ///
@@ -488,18 +524,18 @@ impl<'m, 'c, const K: usize, V: VertexPath> VertexStage<'m, 'c, K, V> {
     /// use fixel::{Mat4, Mesh};
     /// let mesh = Mesh::new(&[[0.0, 0.0, 0.5], [100.0, 0.0, 0.5], [0.0, 1.0, 0.5]], &[[0, 1, 2]]).unwrap();
     /// let mut cache = VertexCache::<16>::new();
-    /// let mut stage = VertexStage::<16>::new(&mesh, &Mat4::IDENTITY, 320, 240, &mut cache);
+    /// let mut stage = VertexStage::<fixel::mode::FloatVertices>::new(&mesh, &Mat4::IDENTITY, 320, 240, &mut cache);
     /// assert!(stage.get(0).win.is_some());
     /// assert_eq!(stage.get(1).win, None); // outside the guard band
     /// ```
-    pub fn new(
+    pub fn new<const K: usize>(
         mesh: &Mesh<'m>,
         mvp: &Mat4,
         width: usize,
         height: usize,
         cache: &'c mut VertexCache<K>,
     ) -> Self {
-        Self::start(mesh, mvp, width, height, cache, 0)
+        Self::start(mesh, mvp, width, height, cache.view(), 0)
     }
 
     /// [`VertexStage::new`] for a binning pass: the cache is marked with a
@@ -509,10 +545,10 @@ impl<'m, 'c, const K: usize, V: VertexPath> VertexStage<'m, 'c, K, V> {
         mvp: &Mat4,
         width: usize,
         height: usize,
-        cache: &'c mut VertexCache<K>,
+        cache: CacheView<'c>,
     ) -> (Self, u32) {
-        let frame = cache.frames.wrapping_add(1).max(1);
-        cache.frames = frame;
+        let frame = cache.state.frames.wrapping_add(1).max(1);
+        cache.state.frames = frame;
         (Self::start(mesh, mvp, width, height, cache, frame), frame)
     }
 
@@ -525,15 +561,16 @@ impl<'m, 'c, const K: usize, V: VertexPath> VertexStage<'m, 'c, K, V> {
         mvp: &Mat4,
         width: usize,
         height: usize,
-        cache: &'c mut VertexCache<K>,
+        cache: CacheView<'c>,
         frame: u32,
     ) -> Self {
         let bits = |m: &Mat4| m.cols.map(|c| c.map(f32::to_bits));
+        let st = &cache.state;
         let keep = frame != 0
-            && cache.frame == frame
-            && cache.key == mesh_key::<V>(mesh)
-            && bits(&cache.mvp) == bits(mvp)
-            && (cache.vp.width, cache.vp.height) == (width as i32, height as i32);
+            && st.frame == frame
+            && st.key == mesh_key::<V>(mesh)
+            && bits(&st.mvp) == bits(mvp)
+            && (st.vp.width, st.vp.height) == (width as i32, height as i32);
         if keep {
             Self::over(mesh, cache)
         } else {
@@ -542,7 +579,7 @@ impl<'m, 'c, const K: usize, V: VertexPath> VertexStage<'m, 'c, K, V> {
     }
 
     /// The stage over `cache` as it is.
-    fn over(mesh: &Mesh<'m>, cache: &'c mut VertexCache<K>) -> Self {
+    fn over(mesh: &Mesh<'m>, cache: CacheView<'c>) -> Self {
         VertexStage {
             positions: mesh.positions(),
             cache,
@@ -555,27 +592,30 @@ impl<'m, 'c, const K: usize, V: VertexPath> VertexStage<'m, 'c, K, V> {
         mvp: &Mat4,
         width: usize,
         height: usize,
-        cache: &'c mut VertexCache<K>,
+        cache: CacheView<'c>,
         frame: u32,
     ) -> Self {
-        cache.tags.fill(u32::MAX);
-        cache.mvp = *mvp;
-        cache.vp = Viewport::new(width, height);
-        cache.planes = Planes::new(width, height);
-        cache.key = mesh_key::<V>(mesh);
-        cache.frame = frame;
-        V::prepare(&mut cache.xf, mvp, mesh);
+        for slot in cache.slots.iter_mut() {
+            slot.tag = u32::MAX;
+        }
+        let st = &mut *cache.state;
+        st.mvp = *mvp;
+        st.vp = Viewport::new(width, height);
+        st.planes = Planes::new(width, height);
+        st.key = mesh_key::<V>(mesh);
+        st.frame = frame;
+        V::prepare(&mut st.xf, mvp, mesh);
         Self::over(mesh, cache)
     }
 
     /// The viewport.
     pub fn viewport(&self) -> &Viewport {
-        &self.cache.vp
+        &self.cache.state.vp
     }
 
     /// The clip planes.
     pub fn planes(&self) -> &Planes {
-        &self.cache.planes
+        &self.cache.state.planes
     }
 
     /// Triangle `idx` (outcodes `codes`, varyings `var`) clipped into
@@ -595,7 +635,7 @@ impl<'m, 'c, const K: usize, V: VertexPath> VertexStage<'m, 'c, K, V> {
                 var,
             });
         }
-        clip_into(&self.cache.planes, codes, poly)
+        clip_into(&self.cache.state.planes, codes, poly)
     }
 
     /// Clip coordinates `(x, y, z, h)` of vertex `i` (computed anew: only
@@ -607,24 +647,26 @@ impl<'m, 'c, const K: usize, V: VertexPath> VertexStage<'m, 'c, K, V> {
             .get(usize::from(i))
             .copied()
             .unwrap_or_default();
-        V::clip_pos(&self.cache.mvp, &self.cache.xf, p)
+        V::clip_pos(&self.cache.state.mvp, &self.cache.state.xf, p)
     }
 
     /// Vertex `i`, transformed (from the cache when it is there).
     #[inline]
     pub fn get(&mut self, i: u16) -> Transformed {
-        let slot = usize::from(i) & (K - 1);
-        if self.cache.tags[slot] != u32::from(i) {
-            self.miss(i, slot);
+        // (The length is a power of two, so the slot is in range.)
+        let slot = usize::from(i) & (self.cache.slots.len().wrapping_sub(1));
+        match self.cache.slots.get(slot) {
+            Some(s) if s.tag == u32::from(i) => s.v,
+            _ => self.miss(i, slot),
         }
-        self.cache.entries[slot]
     }
 
     /// The corners of triangle `idx` as the vertex stage sees them: the
     /// one trivial reject and pre-filter of the draw and the binning.
     #[inline(always)]
     pub fn corners(&mut self, idx: [u16; 3]) -> Corners {
-        let v = idx.map(|i| self.get(i));
+        // (Three calls rather than `map`, which LLVM leaves out of line.)
+        let v = [self.get(idx[0]), self.get(idx[1]), self.get(idx[2])];
         let codes = v.map(|v| v.code);
         if codes[0] & codes[1] & codes[2] != 0 {
             return Corners::Outside;
@@ -639,21 +681,22 @@ impl<'m, 'c, const K: usize, V: VertexPath> VertexStage<'m, 'c, K, V> {
     /// triangle loop looks up three vertices, and one copy of the transform
     /// serves them all.
     #[inline(never)]
-    fn miss(&mut self, i: u16, slot: usize) {
+    fn miss(&mut self, i: u16, slot: usize) -> Transformed {
         let pos = self.clip_pos(i);
-        let code = V::outcode(&self.cache.planes, &pos);
+        let code = V::outcode(&self.cache.state.planes, &pos);
         let win = if code == 0 {
-            V::window(&pos, &self.cache.vp)
+            V::window(&pos, &self.cache.state.vp)
         } else {
             None
         };
-        if let (Some(tag), Some(e)) = (
-            self.cache.tags.get_mut(slot),
-            self.cache.entries.get_mut(slot),
-        ) {
-            *tag = u32::from(i);
-            *e = Transformed { code, win };
+        let v = Transformed { code, win };
+        if let Some(s) = self.cache.slots.get_mut(slot) {
+            *s = Slot {
+                tag: u32::from(i),
+                v,
+            };
         }
+        v
     }
 }
 

@@ -93,7 +93,7 @@ fn measure<V: VertexPath>(d: &Draw, worst: &mut Worst) {
     let tris = [[0u16, 0, 0]];
     let mesh = Mesh::new(&d.positions, &tris).expect("mesh");
     let mut cache = VertexCache::<64>::new();
-    let mut stage = VertexStage::<64, V>::new(&mesh, &d.mvp, d.w, d.h, &mut cache);
+    let mut stage = VertexStage::<V>::new(&mesh, &d.mvp, d.w, d.h, &mut cache);
     let (hw, hh) = (d.w as f64 / 2.0, d.h as f64 / 2.0);
     for (i, &p) in d.positions.iter().enumerate() {
         let q = clip64(&d.mvp, p);

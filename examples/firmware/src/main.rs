@@ -51,7 +51,7 @@ fn vertex_stage<V: VertexPath>(name: &str) {
         let meshes: [(Mesh<'_>, _); 2] = [(floor, sf.view_projection), (sphere, mvp)];
         for (mesh, m) in meshes {
             let mut cache = VertexCache::<64>::new();
-            let mut stage = VertexStage::<64, V>::new(&mesh, &m, W, H, &mut cache);
+            let mut stage = VertexStage::<V>::new(&mesh, &m, W, H, &mut cache);
             for i in 0..mesh.positions().len() {
                 n += u32::from(stage.get(i as u16).win.is_some());
             }
