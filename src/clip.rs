@@ -45,6 +45,13 @@ pub struct Planes {
 }
 
 impl Planes {
+    /// All zero: a cache's planes before its first draw (zero bytes, so a
+    /// `static` cache is `.bss`, not flash).
+    pub(crate) const ZERO: Planes = Planes {
+        f: [[0.0; 4]; 6],
+        i: [(0, 0); 2],
+    };
+
     /// The near, far and guard-band planes of a `width x height` screen.
     pub const fn new(width: usize, height: usize) -> Planes {
         let w = if width > 1 { width } else { 1 };

@@ -441,7 +441,7 @@ pub struct CacheView<'c> {
     slots: &'c mut [Slot],
 }
 
-/// One entry of a [`VertexCache`]: the vertex index it holds (`u32::MAX`:
+/// One entry of a [`VertexCache`]: the vertex index it holds plus one (0:
 /// none) and the vertex.
 #[derive(Debug, Clone, Copy)]
 struct Slot {
@@ -459,11 +459,20 @@ impl<const K: usize> VertexCache<K> {
     pub const fn new() -> Self {
         let () = Self::POWER_OF_TWO;
         VertexCache {
+            // All zero bytes, so that a `static` cache is `.bss` rather
+            // than 36 bytes of flash per entry (a draw sets it all).
             state: CacheState {
-                mvp: Mat4::IDENTITY,
+                mvp: Mat4 {
+                    cols: [[0.0; 4]; 4],
+                },
                 xf: IntTransform::EMPTY,
-                vp: Viewport::new(1, 1),
-                planes: Planes::new(1, 1),
+                vp: Viewport {
+                    half_w: 0.0,
+                    half_h: 0.0,
+                    width: 0,
+                    height: 0,
+                },
+                planes: Planes::ZERO,
                 key: [0; 4],
                 frame: 0,
                 frames: 0,
@@ -489,7 +498,7 @@ impl<const K: usize> Default for VertexCache<K> {
 
 /// A slot that holds no vertex.
 const EMPTY: Slot = Slot {
-    tag: u32::MAX,
+    tag: 0,
     v: Transformed { code: 0, win: None },
 };
 
@@ -596,7 +605,7 @@ impl<'m, 'c, V: VertexPath> VertexStage<'m, 'c, V> {
         frame: u32,
     ) -> Self {
         for slot in cache.slots.iter_mut() {
-            slot.tag = u32::MAX;
+            slot.tag = 0;
         }
         let st = &mut *cache.state;
         st.mvp = *mvp;
@@ -656,7 +665,7 @@ impl<'m, 'c, V: VertexPath> VertexStage<'m, 'c, V> {
         // (The length is a power of two, so the slot is in range.)
         let slot = usize::from(i) & (self.cache.slots.len().wrapping_sub(1));
         match self.cache.slots.get(slot) {
-            Some(s) if s.tag == u32::from(i) => s.v,
+            Some(s) if s.tag == u32::from(i) + 1 => s.v,
             _ => self.miss(i, slot),
         }
     }
@@ -692,7 +701,7 @@ impl<'m, 'c, V: VertexPath> VertexStage<'m, 'c, V> {
         let v = Transformed { code, win };
         if let Some(s) = self.cache.slots.get_mut(slot) {
             *s = Slot {
-                tag: u32::from(i),
+                tag: u32::from(i) + 1,
                 v,
             };
         }
