@@ -52,7 +52,7 @@
 //! cull: Cull::Back, depth: mode::DepthTest, vertices: mode::IntVertices }`)
 //! only that path is compiled,
 //! and [`draw_cached`] keeps the post-transform cache in storage the caller
-//! owns: a textured scene links 13-15 KB of fixel code and draws in about 1.5 KB
+//! owns: a textured scene links 14-15 KB of fixel code and draws in about 1.5 KB
 //! of stack on a Cortex-M (the README's "Flash and RAM budgets").
 
 pub mod material;
