@@ -561,6 +561,20 @@ struct Frame {
     overlay: Vec<Overlay>,
 }
 
+/// `$call` with `$o` the frame's options on its vertex path (`IntVertices`
+/// or the default `FloatVertices`, two option types).
+macro_rules! on_path {
+    ($f:expr, |$o:ident| $call:expr) => {
+        if $f.int {
+            let $o = &$f.opts.with_vertices(IntVertices);
+            $call
+        } else {
+            let $o = &$f.opts;
+            $call
+        }
+    };
+}
+
 impl Frame {
     /// `draw` with the frame's options and vertex path.
     fn draw<S: Shader<N, Color = Rgb565>, const N: usize>(
@@ -570,11 +584,7 @@ impl Frame {
         m: &Mat4,
         shader: &S,
     ) -> Stats {
-        if self.int {
-            draw(fb, mesh, m, shader, &self.opts.with_vertices(IntVertices))
-        } else {
-            draw(fb, mesh, m, shader, &self.opts)
-        }
+        on_path!(self, |o| draw(fb, mesh, m, shader, o))
     }
 
     /// `draw_cached` with the frame's options and vertex path.
@@ -586,12 +596,7 @@ impl Frame {
         m: &Mat4,
         shader: &S,
     ) -> Stats {
-        if self.int {
-            let opts = self.opts.with_vertices(IntVertices);
-            draw_cached(fb, cache, mesh, m, shader, &opts)
-        } else {
-            draw_cached(fb, cache, mesh, m, shader, &self.opts)
-        }
+        on_path!(self, |o| draw_cached(fb, cache, mesh, m, shader, o))
     }
 
     /// `draw_binned_cached` with the frame's options and vertex path.
@@ -604,12 +609,9 @@ impl Frame {
         shader: &S,
         b: &Bins<'_, MAX_BANDS>,
     ) -> Stats {
-        if self.int {
-            let opts = self.opts.with_vertices(IntVertices);
-            draw_binned_cached(fb, cache, mesh, m, shader, &opts, b)
-        } else {
-            draw_binned_cached(fb, cache, mesh, m, shader, &self.opts, b)
-        }
+        on_path!(self, |o| draw_binned_cached(
+            fb, cache, mesh, m, shader, o, b
+        ))
     }
 
     /// `draw_binned` with the frame's options and vertex path.
@@ -621,18 +623,7 @@ impl Frame {
         shader: &S,
         b: &Bins<'_, MAX_BANDS>,
     ) -> Stats {
-        if self.int {
-            draw_binned(
-                fb,
-                mesh,
-                m,
-                shader,
-                &self.opts.with_vertices(IntVertices),
-                b,
-            )
-        } else {
-            draw_binned(fb, mesh, m, shader, &self.opts, b)
-        }
+        on_path!(self, |o| draw_binned(fb, mesh, m, shader, o, b))
     }
 }
 
