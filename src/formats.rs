@@ -144,19 +144,22 @@ const RECIP_SEED: [u32; 128] = {
 pub fn recip_norm(x: u32) -> u32 {
     let x = x | 0x8000_0000;
     // y approximates 2^63 / x as 2.30 of 1/(x/2^32): y = 2^30 * 2^32 / x.
-    let mut y = RECIP_SEED[((x >> 24) & 0x7f) as usize];
-    for _ in 0..2 {
-        // e = 2 - x y (x in 0.32, y in 2.30 -> x y in 2.30 after >> 32);
-        // 32 x 32 -> 64-bit products only (one `umull` each on Cortex-M3+).
-        let xy = (mul_uu(x, y) >> 32) as u32;
-        let e = (1u32 << 31).wrapping_sub(xy);
-        // Under 2^31 after each step, for every x (checked exhaustively
-        // over [2^31, 2^32): Newton's step never overshoots 2^62 / x by
-        // more than its truncation), so the narrowing keeps every bit.
-        y = (mul_uu(y, e) >> 30) as u32;
-    }
+    let y = RECIP_SEED[((x >> 24) & 0x7f) as usize];
     // y ~ 2^62 / x < 2^31; one more bit for 2^63 / x.
-    y << 1
+    newton(x, newton(x, y)) << 1
+}
+
+/// One Newton step of `y ~ 2^62 / x` (`x` in `[2^31, 2^32)`, `y` in 2.30):
+/// `y (2 - x y)`, with 32 x 32 -> 64-bit products only (one `umull` each
+/// on Cortex-M3+). Under 2^31 after each step, for every x (checked
+/// exhaustively over [2^31, 2^32): Newton's step never overshoots 2^62 / x
+/// by more than its truncation), so the narrowing keeps every bit.
+#[inline(always)]
+fn newton(x: u32, y: u32) -> u32 {
+    // e = 2 - x y (x in 0.32, y in 2.30 -> x y in 2.30 after >> 32).
+    let xy = (mul_uu(x, y) >> 32) as u32;
+    let e = (1u32 << 31).wrapping_sub(xy);
+    (mul_uu(y, e) >> 30) as u32
 }
 
 /// [`recip_norm`] with its first Newton step in 16-bit arithmetic (two
@@ -181,9 +184,7 @@ pub fn recip_knot(x: u32) -> u32 {
     let e16 = 0u32.wrapping_sub(x16.wrapping_mul(y16)) >> 16;
     let y1 = y16.wrapping_mul(e16);
     // The second in 32 bits, as recip_norm's.
-    let xy = (mul_uu(x, y1) >> 32) as u32;
-    let e = (1u32 << 31).wrapping_sub(xy);
-    ((mul_uu(y1, e) >> 30) as u32) << 1
+    newton(x, y1) << 1
 }
 
 /// `a * b`, exact: one `smull` where the core has a 32 x 32 -> 64-bit

@@ -575,11 +575,10 @@ impl<const N: usize> Triangle<N> {
         z_of(self.zplane.at(px, py))
     }
 
-    /// Varyings at a pixel where the planes are `p`, with depth `z`: one
-    /// normalisation, one reciprocal, two weights and, per varying, two
-    /// 32 x 32-bit products.
+    /// Varyings at a pixel where the planes are `p`: one normalisation, one
+    /// reciprocal, two weights and, per varying, two 32 x 32-bit products.
     #[inline(always)]
-    pub fn resolve(&self, p: &Planes, z: DepthFine) -> Sample<N> {
+    pub fn resolve(&self, p: &Planes) -> [i32; N] {
         let mut var = self.var0;
         if N > 0 {
             // Q, P_1, P_2 shifted alike so that Q's top bit is bit 29: Q is
@@ -611,13 +610,16 @@ impl<const N: usize> Triangle<N> {
                 var[k] = self.var0[k].wrapping_add(q).max(self.lo[k]).min(self.hi[k]);
             }
         }
-        Sample { var, z }
+        var
     }
 
     /// Varyings and depth at the centre of pixel `(px, py)`.
     #[inline]
     pub fn sample(&self, px: i32, py: i32) -> Sample<N> {
-        self.resolve(&self.planes_at(px, py), self.z_at(px, py))
+        Sample {
+            var: self.resolve(&self.planes_at(px, py)),
+            z: self.z_at(px, py),
+        }
     }
 }
 

@@ -242,6 +242,8 @@ pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpo
         let base = match at {
             Some((py0, v)) => {
                 let dy = py - py0;
+                // (Most rows follow the previous one: on ARMv6-M the add
+                // saves a 64 x 16-bit product per plane.)
                 let mv = |k: usize| {
                     if dy == 1 {
                         v[k].wrapping_add(f[k].b)
@@ -368,14 +370,14 @@ fn per_pixel<S: Shader<N>, const N: usize, const DEPTH: bool>(
             let sz = (z >> DEPTH_FINE_BITS) as u16;
             if sz < *zb {
                 *zb = sz;
-                *px = shader.shade(&tri.resolve(&p, z).var);
+                *px = shader.shade(&tri.resolve(&p));
             }
             p = planes_add(p, d);
             z = z.wrapping_add(dz);
         }
     } else {
         for px in pixels.iter_mut() {
-            *px = shader.shade(&tri.resolve(&p, 0).var);
+            *px = shader.shade(&tri.resolve(&p));
             p = planes_add(p, d);
         }
     }
@@ -399,11 +401,14 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
         // One segment (most rows): its two knots, as the loop below takes
         // them, without the loop's bookkeeping. (Two more copies of the
         // knot: not in builds for size.)
-        let a = tri.resolve(start, z);
-        let b = tri.resolve(&planes_add(*start, tri.planes_step(len_all as i32 - 1)), 0);
+        let a = Sample {
+            var: tri.resolve(start),
+            z,
+        };
+        let b = tri.resolve(&planes_add(*start, tri.planes_step(len_all as i32 - 1)));
         let mut dv = [0; N];
         for k in 0..N {
-            dv[k] = step(a.var[k], b.var[k], log2, len_all - 1);
+            dv[k] = step(a.var[k], b[k], log2, len_all - 1);
         }
         let dd: &mut [u16] = if DEPTH { depth } else { &mut [] };
         fill::<S, N, DEPTH>(shader, pixels, dd, a, dv, tri.dz_dx);
@@ -420,11 +425,11 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
     let (mut begin, mut len, mut n) = (0usize, 0usize, 0usize);
     loop {
         // (A one-pixel segment ends where it starts.)
-        let b = if len == 1 { a } else { tri.resolve(&p, 0) };
+        let b = if len == 1 { a.var } else { tri.resolve(&p) };
         if len > 0 {
             let mut dv = [0; N];
             for k in 0..N {
-                dv[k] = step(a.var[k], b.var[k], log2, n);
+                dv[k] = step(a.var[k], b[k], log2, n);
             }
             let end = begin + len;
             let dd: &mut [u16] = if DEPTH {
@@ -441,7 +446,7 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
             break;
         }
         a = Sample {
-            var: b.var,
+            var: b,
             z: z.wrapping_add(dz.wrapping_mul(begin as u32)),
         };
         len = seg.min(len_all - begin);
