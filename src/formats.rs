@@ -165,7 +165,7 @@ fn newton(x: u32, y: u32) -> u32 {
 /// [`recip_norm`] with its first Newton step in 16-bit arithmetic (two
 /// 16 x 16-bit products, where ARMv6-M would build two 32 x 32 -> 64-bit
 /// ones from eight): within 11 units of the exact quotient (checked for
-/// every `x` in `[2^31, 2^32)` by the ignored test `every_reciprocal`), the
+/// every `x` in `[2^31, 2^32)` by `every_reciprocal`, which CI runs), the
 /// knots' reciprocal.
 ///
 /// ```
@@ -653,7 +653,7 @@ mod tests {
     /// `cargo test --release -p fixel -- --ignored every_reciprocal` (about
     /// 10 s): recip_norm within 4 units of `2^63 / x`, recip_knot within 11.
     #[test]
-    #[ignore = "2^31 inputs: run in release"]
+    #[ignore = "2^31 inputs: run in release (CI does)"]
     fn every_reciprocal() {
         for x in (1u64 << 31..1 << 32).map(|x| x as u32) {
             let exact = (1u64 << 63) / u64::from(x);
