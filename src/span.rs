@@ -13,7 +13,7 @@ use crate::formats::{
     DEPTH_FINE_BITS, DepthFine, Step, mul_iu, mul_wrapping_short, step_from_fixed,
 };
 use crate::mode::Interpolation;
-use crate::setup::{Edge, Planes, Sample, Triangle, planes_add, z_of};
+use crate::setup::{BaryFn, Edge, Planes, Sample, Triangle, planes_add, z_of};
 use crate::{Framebuffer, Shader};
 
 /// How attributes are interpolated along a row.
@@ -217,6 +217,204 @@ pub fn rows<const N: usize>(
     })
 }
 
+/// Beyond this a column bound is off the screen by far more than a chunk
+/// of rows moves it ([`walk_rows`]).
+const FAR: i64 = 1 << 30;
+/// A chunk of rows moves a column bound by at most `2^CHUNK_BITS`
+/// ([`walk_rows`]).
+const CHUNK_BITS: u32 = 29;
+
+/// A [`FloorDda`] in 32 bits, for a chunk of rows over which it moves by
+/// at most `2^CHUNK_BITS`: a quotient beyond [`FAR`] is clamped to it (it
+/// stays beyond `FAR - 2^CHUNK_BITS`, off the screen on the same side, for
+/// the whole chunk, so the row's columns do not change).
+#[derive(Debug, Clone, Copy)]
+struct ColDda {
+    q: i32,
+    r: i32,
+    den: i32,
+    step_q: i32,
+    step_r: i32,
+}
+
+impl ColDda {
+    /// A bound that never binds: `q` fixed at `q`.
+    const fn fixed(q: i32) -> ColDda {
+        ColDda {
+            q,
+            r: 0,
+            den: 1,
+            step_q: 0,
+            step_r: 0,
+        }
+    }
+
+    /// The bound of `e` at row `py` (a horizontal edge bounds nothing here:
+    /// [`row_range`] applied it).
+    fn new(e: &Edge, py: i32) -> ColDda {
+        let narrow = |d: FloorDda| ColDda {
+            q: d.q.clamp(-FAR, FAR) as i32,
+            r: d.r,
+            den: d.den,
+            // (Wrapped only when a chunk is one row long: never stepped then.)
+            step_q: d.step_q as i32,
+            step_r: d.step_r,
+        };
+        match Bound::new(e, py) {
+            Bound::Left(d) | Bound::Right(d) => narrow(d),
+            Bound::Row { .. } => ColDda::fixed(-(FAR as i32)),
+        }
+    }
+
+    /// The bound at the next row.
+    #[inline(always)]
+    fn advance(&mut self) {
+        self.q = self.q.wrapping_add(self.step_q);
+        self.r += self.step_r;
+        if self.r >= self.den {
+            self.r -= self.den;
+            self.q = self.q.wrapping_add(1);
+        }
+    }
+}
+
+/// A triangle's three column bounds in a fixed order: a left edge's, a
+/// right edge's, then the third edge's, left or right.
+#[derive(Debug, Clone, Copy)]
+struct ColBounds {
+    /// Edge indices: left, right, third.
+    order: [usize; 3],
+    /// The third edge bounds from the left.
+    third_left: bool,
+}
+
+impl ColBounds {
+    fn new(edges: &[Edge; 3]) -> ColBounds {
+        // The edges' changes per pixel sum to 0 (their rises around the
+        // triangle), so a triangle with a slanted edge has a left and a
+        // right one; with none, every edge is horizontal and all three
+        // bounds are fixed (see `at`).
+        let l = (0..3).find(|&k| edges[k].a > 0).unwrap_or(0);
+        let r = (0..3).find(|&k| edges[k].a < 0).unwrap_or(1);
+        let x = 3usize.wrapping_sub(l).wrapping_sub(r).min(2);
+        ColBounds {
+            order: [l, r, x],
+            third_left: edges[x].a >= 0,
+        }
+    }
+
+    /// The three bounds at row `py`.
+    fn at(&self, edges: &[Edge; 3], py: i32) -> [ColDda; 3] {
+        let [l, r, x] = self.order;
+        let right = if edges[r].a < 0 {
+            ColDda::new(&edges[r], py)
+        } else {
+            ColDda::fixed(FAR as i32)
+        };
+        [
+            ColDda::new(&edges[l], py),
+            right,
+            ColDda::new(&edges[x], py),
+        ]
+    }
+}
+
+/// The rows of `tri` between screen rows `y_first` and `y_last` that its
+/// horizontal edges allow, as `(first, last)`, or `None`.
+fn row_range<const N: usize>(tri: &Triangle<N>, y_first: i32, y_last: i32) -> Option<(i32, i32)> {
+    let (mut ya, mut yb) = (tri.rows.0.max(y_first), tri.rows.1.min(y_last));
+    for e in &tri.edges {
+        if e.a != 0 || ya > yb {
+            continue;
+        }
+        // Covered iff v + n b >= 0 on row ya + n (b: the edge's change per row).
+        let v = e.b * i64::from(ya) + e.c + e.bias;
+        let (lo, hi) = if e.b > 0 {
+            // n >= ceil(-v / b)
+            let n = if v >= 0 { 0 } else { (e.b - 1 - v) / e.b };
+            (i64::from(ya) + n, i64::from(yb))
+        } else if e.b < 0 && v >= 0 {
+            // n <= floor(v / -b)
+            (i64::from(ya), i64::from(ya) + v / -e.b)
+        } else if e.b == 0 && v >= 0 {
+            (i64::from(ya), i64::from(yb))
+        } else {
+            return None;
+        };
+        // Within [ya, yb] after the clamps, so the narrowing is exact.
+        ya = lo.clamp(i64::from(ya), i64::from(yb) + 1) as i32;
+        yb = hi.clamp(i64::from(ya) - 1, i64::from(yb)) as i32;
+    }
+    (ya <= yb).then_some((ya, yb))
+}
+
+/// Calls `row(py, x_first, x_last)` for each row `py` of `range` (from
+/// [`row_range`]) in order, `x_first > x_last` on a row with no covered
+/// pixel: the same columns as [`rows`], from three bounds in 32 bits.
+/// The rows are walked in chunks over which no bound moves by more than
+/// `2^CHUNK_BITS` (one chunk unless an edge is nearly horizontal); each
+/// chunk starts its bounds exactly, with the 64-bit division of [`rows`].
+#[inline(always)]
+fn walk_rows<const N: usize>(
+    tri: &Triangle<N>,
+    (ya, yb): (i32, i32),
+    mut row: impl FnMut(i32, i32, i32),
+) {
+    let (c0, c1) = tri.cols;
+    let cb = ColBounds::new(&tri.edges);
+    let mut d = cb.at(&tri.edges, ya);
+    // Rows per chunk: each bound moves by at most |step_q| + 1 < 2^k per
+    // row, so 2^(29 - k) rows move it by at most 2^29 (a shift,
+    // not a divide: ARMv6-M has none).
+    let fastest = d.iter().fold(0, |m, d| m.max(d.step_q.unsigned_abs()));
+    let rows_per_chunk = if fastest < 1 << (CHUNK_BITS - 16) {
+        1 << 16 // (the screen's rows and more: no bit count needed)
+    } else {
+        let k = 64 - (u64::from(fastest) + 1).leading_zeros();
+        1i32 << CHUNK_BITS.saturating_sub(k)
+    };
+    let mut start = ya;
+    loop {
+        let end = yb.min(start.saturating_add(rows_per_chunk - 1));
+        for py in start..=end {
+            let mut lo = c0.max(d[0].q);
+            let mut hi = c1.min(d[1].q);
+            if cb.third_left {
+                lo = lo.max(d[2].q);
+            } else {
+                hi = hi.min(d[2].q);
+            }
+            for d in &mut d {
+                d.advance();
+            }
+            row(py, lo, hi);
+        }
+        if end >= yb {
+            break;
+        }
+        start = end + 1;
+        d = cb.at(&tri.edges, start);
+    }
+}
+
+/// The covered rows [`walk_rows`] finds, `(py, x_first, x_last)`, for
+/// tests against [`rows`].
+#[cfg(test)]
+pub(crate) fn walked_rows<const N: usize>(
+    tri: &Triangle<N>,
+    y_first: i32,
+    y_last: i32,
+    mut f: impl FnMut((i32, i32, i32)),
+) {
+    if let Some(range) = row_range(tri, y_first, y_last) {
+        walk_rows(tri, range, |py, lo, hi| {
+            if lo <= hi {
+                f((py, lo, hi));
+            }
+        });
+    }
+}
+
 // Pixel offsets within the screen fit an i16 (the row walk's plane moves).
 const _: () = assert!(crate::target::MAX_SCREEN <= 1 << 15);
 
@@ -229,59 +427,85 @@ pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpo
 ) -> u32 {
     let y0 = fb.y0() as i32;
     let y1 = y0 + fb.rows() as i32 - 1;
+    let Some(range) = row_range(tri, y0, y1) else {
+        return 0;
+    };
     let mut written = 0;
-    // The planes (P_1, P_2, Q, depth) at column 0 of the previous row
-    // drawn: wrapping, exact modulo 2^64, so that adding a row's offset
-    // gives exact values near the triangle. Moving down a row adds the
-    // change per row; each row's first pixel is then one product away.
-    // (Rows, columns and their differences are within the screen, under
-    // MAX_SCREEN = 2^12: 16-bit factors.)
+    // On ARMv6-M (products from 16-bit halves) the planes at column 0 of
+    // the row are carried down, one add per row; elsewhere each row takes
+    // them from the triangle (two products per plane: cheaper than
+    // carrying four 64-bit values through memory).
     let f = [tri.planes[0], tri.planes[1], tri.planes[2], tri.zplane];
-    let mut at: Option<(i32, [i64; 4])> = None;
-    for (py, xl, xr) in rows(tri, y0, y1) {
-        let base = match at {
-            Some((py0, v)) => {
-                let dy = py - py0;
-                // (Most rows follow the previous one: on ARMv6-M the add
-                // saves a 64 x 16-bit product per plane.)
-                let mv = |k: usize| {
-                    if dy == 1 {
-                        v[k].wrapping_add(f[k].b)
-                    } else {
-                        v[k].wrapping_add(mul_wrapping_short(f[k].b, dy as i16))
-                    }
-                };
-                if N > 0 {
-                    [mv(0), mv(1), mv(2), mv(3)]
-                } else {
-                    [0, 0, 0, mv(3)]
+    let mut col0 = if CARRY_ROWS {
+        f.map(|f| f.c.wrapping_add(mul_wrapping_short(f.b, range.0 as i16)))
+    } else {
+        [0; 4]
+    };
+    walk_rows(tri, range, |py, xl, xr| {
+        if xl <= xr {
+            written += draw_row::<S, N, DEPTH, I>(fb, tri, shader, interp, py, (xl, xr), &col0);
+        }
+        if CARRY_ROWS {
+            for k in 0..4 {
+                if N > 0 || k == 3 {
+                    col0[k] = col0[k].wrapping_add(f[k].b);
                 }
             }
-            None => f.map(|f| f.c.wrapping_add(mul_wrapping_short(f.b, py as i16))),
-        };
-        at = Some((py, base));
-        let x = xl as i16;
-        let start: Planes = if N > 0 {
-            [0, 1, 2].map(|k| base[k].wrapping_add(mul_wrapping_short(f[k].a, x)))
-        } else {
-            [0; 3]
-        };
-        let zv = base[3].wrapping_add(mul_wrapping_short(f[3].a, x));
-        let Some((row, depth)) = fb.row_mut((py - y0) as usize) else {
-            continue;
-        };
-        let (a, b) = (xl as usize, xr as usize + 1);
-        let Some(pixels) = row.get_mut(a..b) else {
-            continue;
-        };
-        let depth: &mut [u16] = match depth {
-            Some(d) if DEPTH => d.get_mut(a..b).unwrap_or_default(),
-            _ => &mut [],
-        };
-        let z = z_of(zv);
-        written += draw_row::<S, N, DEPTH, I>(tri, shader, interp, &start, z, pixels, depth);
-    }
+        }
+    });
     written
+}
+
+/// Whether [`raster`] carries the planes at column 0 down the rows.
+const CARRY_ROWS: bool = cfg!(fixel_mul16);
+
+/// Draws the covered pixels `xl..=xr` of row `py` (within the band and the
+/// screen): the planes at the row's first pixel, then [`draw_span`].
+/// `col0`: the planes at column 0 of the row when [`CARRY_ROWS`].
+/// Returns the number of pixels rasterized. Out of line, so that the row
+/// walk keeps its bounds in registers (on ARMv6-M, inlined: fewer
+/// registers to save, and the carried planes stay where they are).
+#[cfg_attr(fixel_mul16, inline(always))]
+#[cfg_attr(not(fixel_mul16), inline(never))]
+#[allow(clippy::too_many_arguments)]
+fn draw_row<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpolation>(
+    fb: &mut Framebuffer<'_, S::Color>,
+    tri: &Triangle<N>,
+    shader: &S,
+    interp: I,
+    py: i32,
+    (xl, xr): (i32, i32),
+    col0: &[i64; 4],
+) -> u32 {
+    let y0 = fb.y0() as i32;
+    let Some((row, depth)) = fb.row_mut((py - y0) as usize) else {
+        return 0;
+    };
+    let (a, b) = (xl as usize, xr as usize + 1);
+    let Some(pixels) = row.get_mut(a..b) else {
+        return 0;
+    };
+    let depth: &mut [u16] = match depth {
+        Some(d) if DEPTH => d.get_mut(a..b).unwrap_or_default(),
+        _ => &mut [],
+    };
+    // (Rows and columns are within the screen, under MAX_SCREEN = 2^15.)
+    let (x, y) = (xl as i16, py as i16);
+    let at = |f: &BaryFn, k: usize| {
+        let row = if CARRY_ROWS {
+            col0[k]
+        } else {
+            mul_wrapping_short(f.b, y).wrapping_add(f.c)
+        };
+        row.wrapping_add(mul_wrapping_short(f.a, x))
+    };
+    let start: Planes = if N > 0 {
+        [0, 1, 2].map(|k| at(&tri.planes[k], k))
+    } else {
+        [0; 3]
+    };
+    let z = z_of(at(&tri.zplane, 3));
+    draw_span::<S, N, DEPTH, I>(tri, shader, interp, &start, z, pixels, depth)
 }
 
 /// `floor(2^32 / n)` for `n` in `2..32` (entry 0 and 1 unused).
@@ -313,8 +537,8 @@ fn step(a: i32, b: i32, shift: u32, n: usize) -> Step {
 /// Draws the span of `pixels` / `depth` (slices of exactly that span), whose
 /// first pixel has perspective planes `start` and depth `z`. Returns the
 /// number of pixels rasterized (before the depth test): the span's length.
-#[inline]
-pub fn draw_row<S, const N: usize, const DEPTH: bool, I: Interpolation>(
+#[inline(always)]
+fn draw_span<S, const N: usize, const DEPTH: bool, I: Interpolation>(
     tri: &Triangle<N>,
     shader: &S,
     interp: I,

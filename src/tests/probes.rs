@@ -290,3 +290,77 @@ fn depth_step_in_64_bits_equals_the_128_bit_sum() {
     // Both saturated and in-range values were compared.
     assert!(saturated > 20_000 && saturated < 180_000, "{saturated}");
 }
+
+/// The 32-bit row walk finds exactly the rows and columns of the 64-bit
+/// reference (`span::rows`), on random triangles over a 4096-px screen
+/// with corners up to the subpixel limit, nearly horizontal edges (one
+/// subpixel of rise over thousands of pixels, so that a bound moves by
+/// more than a chunk allows), exactly horizontal and vertical ones.
+#[test]
+fn row_walk_in_32_bits_equals_the_64_bit_reference() {
+    use crate::setup::{SUBPIXEL_LIMIT, setup};
+    use crate::span::{rows, walked_rows};
+    use crate::vertex::{Viewport, WinVertex};
+    let (w, h) = (4096usize, 4096usize);
+    let vp = Viewport::new(w, h);
+    let mut rng = Rng(0x2026_1221_5eed);
+    let v = |x: i32, y: i32| WinVertex {
+        x,
+        y,
+        fx: x << 8,
+        fy: y << 8,
+        z: 0,
+        persp: 1.0f32.to_bits(),
+        var: [0i32; 0],
+    };
+    let lim = i64::from(SUBPIXEL_LIMIT) - 1;
+    let (mut tested, mut chunked, mut flat) = (0, 0, 0);
+    for i in 0..20_000 {
+        let mut r = |span: i64| ((rng.next() % (2 * span as u64 + 1)) as i64 - span) as i32;
+        let scale = [lim, 1 << 20, 1 << 13][i % 3];
+        let mut c = [
+            (r(scale), r(scale)),
+            (r(scale), r(scale)),
+            (r(scale), r(scale)),
+        ];
+        match i % 5 {
+            // A nearly horizontal edge: corner 1 one subpixel below corner 0.
+            0 => c[1] = (c[0].0 + r(lim).abs().max(1 << 16), c[0].1 + 1),
+            // An exactly horizontal edge.
+            1 => c[1].1 = c[0].1,
+            // An exactly vertical edge.
+            2 => c[2].0 = c[1].0,
+            _ => {}
+        }
+        let c = c.map(|(x, y)| {
+            (
+                x.clamp(-lim as i32, lim as i32),
+                y.clamp(-lim as i32, lim as i32),
+            )
+        });
+        let vs = c.map(|(x, y)| v(x, y));
+        let band = (0, h as i32 - 1);
+        let Ok(tri) = setup([&vs[0], &vs[1], &vs[2]], Cull::None, false, &vp, band) else {
+            continue;
+        };
+        for (y_first, y_last) in [band, (7, 22), (1000, 1000)] {
+            let expect: Vec<_> = rows(&tri, y_first, y_last).collect();
+            let mut got = Vec::new();
+            walked_rows(&tri, y_first, y_last, |r| got.push(r));
+            assert_eq!(got, expect, "corners {c:?}, rows {y_first}..={y_last}");
+        }
+        tested += 1;
+        // Rows walked in more than one chunk (a bound moves by at most
+        // 2^29 px per chunk).
+        let fast = tri.edges.iter().any(|e| {
+            e.a != 0 && i64::from(tri.rows.1 - tri.rows.0) > (1 << 29) / ((e.b / e.a).abs() + 2)
+        });
+        chunked += usize::from(fast);
+        flat += usize::from(tri.edges.iter().any(|e| e.a == 0));
+    }
+    // The cases the test claims to cover were drawn.
+    assert!(
+        tested > 5_000 && chunked > 100 && flat > 500,
+        "{tested} {chunked} {flat}"
+    );
+}
