@@ -255,16 +255,18 @@ fn mul_wrapping_pieces(a: i64, b: i32) -> i64 {
     mul_iu(b, lo).wrapping_add(i64::from(hi.wrapping_mul(b)) << 32)
 }
 
-/// `a.wrapping_mul(b)` for an `i64` and a 16-bit factor (a pixel offset on
-/// the screen): on ARMv6-M three 16 x 16-bit products (two fewer than
-/// [`mul_wrapping`]'s), elsewhere the native multiply.
+/// `a.wrapping_mul(b)` for an `i64` and an unsigned 16-bit factor (a
+/// pixel offset on the screen, never negative): on ARMv6-M three
+/// 16 x 16-bit products (two fewer than [`mul_wrapping`]'s), elsewhere the
+/// native multiply by a zero-extended factor (on Cortex-M4 two
+/// instructions, `UMULL` and `MLA`).
 ///
 /// ```
-/// assert_eq!(fixel::formats::mul_wrapping_short(-5_000_000_000, -7), 35_000_000_000);
-/// assert_eq!(fixel::formats::mul_wrapping_short(i64::MIN + 5, i16::MIN), (i64::MIN + 5).wrapping_mul(-32768));
+/// assert_eq!(fixel::formats::mul_wrapping_short(-5_000_000_000, 7), -35_000_000_000);
+/// assert_eq!(fixel::formats::mul_wrapping_short(i64::MIN + 5, u16::MAX), (i64::MIN + 5).wrapping_mul(65535));
 /// ```
 #[inline(always)]
-pub fn mul_wrapping_short(a: i64, b: i16) -> i64 {
+pub fn mul_wrapping_short(a: i64, b: u16) -> i64 {
     if cfg!(all(fixel_mul16, not(fixel_small))) {
         mul_wrapping_short_pieces(a, b)
     } else {
@@ -273,15 +275,15 @@ pub fn mul_wrapping_short(a: i64, b: i16) -> i64 {
 }
 
 #[inline(always)]
-fn mul_wrapping_short_pieces(a: i64, b: i16) -> i64 {
-    // a = hi 2^32 + mid 2^16 + low (mid, low unsigned 16-bit):
-    // |mid b|, |low b| < 2^31, so each product is one `MULS`.
-    let b = i32::from(b);
+fn mul_wrapping_short_pieces(a: i64, b: u16) -> i64 {
+    // a = hi 2^32 + mid 2^16 + low (mid, low unsigned 16-bit): mid b and
+    // low b are under 2^32, so each product is one `MULS`.
+    let b = u32::from(b);
     let (lo, hi) = (a as u32, (a >> 32) as i32);
-    let (mid, low) = ((lo >> 16) as i32, (lo & 0xFFFF) as i32);
+    let (mid, low) = (lo >> 16, lo & 0xFFFF);
     (i64::from(mid * b) << 16)
         .wrapping_add(i64::from(low * b))
-        .wrapping_add(i64::from(hi.wrapping_mul(b)) << 32)
+        .wrapping_add(i64::from(hi.wrapping_mul(b as i32)) << 32)
 }
 
 /// `(x >> s) as i32` for `s < 64`: on ARMv6-M from the two 32-bit halves
@@ -594,8 +596,8 @@ mod tests {
                 wide.wrapping_mul(i64::from(b))
             );
             assert_eq!(
-                mul_wrapping_short_pieces(wide, b as i16),
-                wide.wrapping_mul(i64::from(b as i16))
+                mul_wrapping_short_pieces(wide, b as u16),
+                wide.wrapping_mul(i64::from(b as u16))
             );
             for s in [0, 1, 5, 31, 32, 33, 47, 62, 63] {
                 assert_eq!(

@@ -19,7 +19,7 @@
 use crate::formats::{
     ATTR_BITS, ATTR_ONE, BARY_BITS, Bary, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS,
     PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz64, mul_ii, mul_iu, mul_wrapping,
-    recip_knot, shr_low32_short,
+    mul_wrapping_short, recip_knot, shr_low32_short,
 };
 use crate::mode::{FloatVertices, VertexPath};
 use crate::vertex::{Viewport, WinVertex};
@@ -562,10 +562,11 @@ impl<const N: usize> Triangle<N> {
         self.planes.map(|f| f.at(px, py))
     }
 
-    /// The change of `P_1`, `P_2`, `Q` over `n` pixels to the right.
+    /// The change of `P_1`, `P_2`, `Q` over `n` pixels to the right (`n`
+    /// within the screen).
     #[inline(always)]
-    pub fn planes_step(&self, n: i32) -> Planes {
-        self.planes.map(|f| mul_wrapping(f.a, n))
+    pub fn planes_step(&self, n: u16) -> Planes {
+        self.planes.map(|f| mul_wrapping_short(f.a, n))
     }
 
     /// Depth at the centre of pixel `(px, py)`, half a `u16` unit added

@@ -415,8 +415,8 @@ pub(crate) fn walked_rows<const N: usize>(
     }
 }
 
-// Pixel offsets within the screen fit an i16 (the row walk's plane moves).
-const _: () = assert!(crate::target::MAX_SCREEN <= 1 << 15);
+// Pixel offsets within the screen fit a u16 (the row walk's plane moves).
+const _: () = assert!(crate::target::MAX_SCREEN <= 1 << 16);
 
 /// Walks the rows of `tri` that lie in the band.
 pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpolation>(
@@ -437,7 +437,7 @@ pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpo
     // carrying four 64-bit values through memory).
     let f = [tri.planes[0], tri.planes[1], tri.planes[2], tri.zplane];
     let mut col0 = if CARRY_ROWS {
-        f.map(|f| f.c.wrapping_add(mul_wrapping_short(f.b, range.0 as i16)))
+        f.map(|f| f.c.wrapping_add(mul_wrapping_short(f.b, range.0 as u16)))
     } else {
         [0; 4]
     };
@@ -490,7 +490,7 @@ fn draw_row<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpolation>(
         _ => &mut [],
     };
     // (Rows and columns are within the screen, under MAX_SCREEN = 2^15.)
-    let (x, y) = (xl as i16, py as i16);
+    let (x, y) = (xl as u16, py as u16);
     let at = |f: &BaryFn, k: usize| {
         let row = if CARRY_ROWS {
             col0[k]
@@ -629,7 +629,7 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
             var: tri.resolve(start),
             z,
         };
-        let b = tri.resolve(&planes_add(*start, tri.planes_step(len_all as i32 - 1)));
+        let b = tri.resolve(&planes_add(*start, tri.planes_step(len_all as u16 - 1)));
         let mut dv = [0; N];
         for k in 0..N {
             dv[k] = step(a.var[k], b[k], log2, len_all - 1);
@@ -638,7 +638,7 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
         fill::<S, N, DEPTH>(shader, pixels, dd, a, dv, tri.dz_dx);
         return;
     }
-    let d = tri.planes_step(seg as i32);
+    let d = tri.planes_step(seg as u16);
     // Knot by knot: the row's first pixel, then each segment's end — the
     // next one's first pixel for a whole segment, the row's last pixel for
     // the last (partial) one. One `resolve` serves them all. Depth steps
@@ -678,7 +678,7 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
             p = planes_add(p, d);
             n = 0;
         } else {
-            p = planes_add(p, tri.planes_step(len as i32 - 1));
+            p = planes_add(p, tri.planes_step(len as u16 - 1));
             n = len - 1;
         }
     }
