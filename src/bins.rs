@@ -155,12 +155,22 @@ impl<'s, const B: usize> Bins<'s, B> {
             });
         }
         let (mut stage, frame) = VertexStage::<V>::for_frame(mesh, mvp, width, height, cache);
+        // The first pass keeps each triangle's bands, packed in one entry,
+        // at the end of the storage (when there are at most 256 bands and
+        // the storage has room), so that the second pass need not find
+        // them again.
+        let n = mesh.len();
+        let stash_at = storage.len().checked_sub(n).filter(|_| bands <= 256);
         let mut counts = [0u32; B];
-        for t in 0..mesh.len() {
-            if let Some((b0, b1)) = band_range(&mut stage, mesh, t, cull, height, band_rows) {
+        for t in 0..n {
+            let range = band_range(&mut stage, mesh, t, cull, height, band_rows);
+            if let Some((b0, b1)) = range {
                 for c in &mut counts[b0..=b1] {
                     *c += 1;
                 }
+            }
+            if let Some(slot) = stash_at.and_then(|at| storage.get_mut(at + t)) {
+                *slot = pack_bands(range);
             }
         }
         let total: u32 = counts.iter().sum();
@@ -179,8 +189,15 @@ impl<'s, const B: usize> Bins<'s, B> {
             acc += counts[k];
             ends[k] = acc;
         }
-        for t in 0..mesh.len() {
-            if let Some((b0, b1)) = band_range(&mut stage, mesh, t, cull, height, band_rows) {
+        // The list fills entries below `total`: the stash is intact while
+        // it lies at or above.
+        let stash_at = stash_at.filter(|&at| total as usize <= at);
+        for t in 0..n {
+            let range = match stash_at.and_then(|at| storage.get(at + t)) {
+                Some(&packed) => unpack_bands(packed),
+                None => band_range(&mut stage, mesh, t, cull, height, band_rows),
+            };
+            if let Some((b0, b1)) = range {
                 for f in &mut fill[b0..=b1] {
                     if let Some(slot) = storage.get_mut(*f as usize) {
                         *slot = t as u16;
@@ -258,6 +275,21 @@ pub const fn band_count(height: usize, band_rows: usize) -> usize {
     } else {
         height.div_ceil(band_rows)
     }
+}
+
+/// A triangle's bands (both under 256) in one entry; `None` as the
+/// impossible range (255, 0).
+fn pack_bands(range: Option<(usize, usize)>) -> u16 {
+    match range {
+        Some((b0, b1)) => (b0 as u16 & 0xFF) | (b1 as u16) << 8,
+        None => 0x00FF,
+    }
+}
+
+/// The bands [`pack_bands`] packed.
+fn unpack_bands(packed: u16) -> Option<(usize, usize)> {
+    let (b0, b1) = (usize::from(packed & 0xFF), usize::from(packed >> 8));
+    (b0 <= b1).then_some((b0, b1))
 }
 
 /// The bands a triangle may touch, or `None` if it surely draws nothing

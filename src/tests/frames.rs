@@ -364,3 +364,33 @@ fn binned_bands_equal_full_frame() {
     let mut s = vec![0u16; 4096];
     assert!(Bins::<2>::new(&mut s, &mesh, &mvp, &DrawOptions::default(), w, h, 4).is_err());
 }
+
+/// Binning keeps each triangle's bands from its first pass in spare
+/// storage when there is room: the lists are the same with room (storage
+/// of at least the list plus one entry per triangle), without, and at the
+/// sizes between, down to exactly the list's length.
+#[test]
+fn bins_are_the_same_with_and_without_room_for_the_first_pass() {
+    let (w, h) = (64usize, 48usize);
+    let sphere = MeshBuf::<561, 1024>::uv_sphere(32, 16).unwrap();
+    let mesh = sphere.mesh().unwrap();
+    let mvp = camera([0.3, 0.8, 2.2], [0.0; 3], 0.1, 20.0, w, h);
+    let opts = DrawOptions::new(Interp::Span16, Cull::Back);
+    let lists = |b: &Bins<'_, 48>| {
+        (0..b.bands())
+            .map(|k| b.band(k).to_vec())
+            .collect::<Vec<_>>()
+    };
+    let mut big = vec![0u16; 1 << 14];
+    let reference = lists(&Bins::<48>::new(&mut big, &mesh, &mvp, &opts, w, h, 4).unwrap());
+    let total: usize = reference.iter().map(Vec::len).sum();
+    let n = mesh.len();
+    assert!(total > n / 4 && reference.iter().filter(|l| l.len() > 1).count() > 4);
+    for len in [total, total + 1, total + n - 1, total + n, total + n + 1] {
+        let mut s = vec![0u16; len];
+        let b = Bins::<48>::new(&mut s, &mesh, &mvp, &opts, w, h, 4).unwrap();
+        assert_eq!(lists(&b), reference, "storage {len}");
+    }
+    let mut s = vec![0u16; total - 1];
+    assert!(Bins::<48>::new(&mut s, &mesh, &mvp, &opts, w, h, 4).is_err());
+}
