@@ -69,6 +69,13 @@ pub trait Shader<const N: usize> {
     ) {
         shade_span_each::<Self, N, DEPTH>(self, pixels, depth, var, step, z, dz);
     }
+
+    /// Whether [`Shader::shade_span`] only picks a loop that is out of line
+    /// already: the span stage then calls it in place instead of through
+    /// a call of its own (one call per span, not two). A code-layout hint
+    /// with no effect on the pixels; `false` suits a loop written inline.
+    #[doc(hidden)]
+    const SPAN_LOOP_OUT_OF_LINE: bool = false;
 }
 
 /// The provided loop of [`Shader::shade_span`]: [`Shader::shade`] per pixel.

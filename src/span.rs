@@ -683,12 +683,28 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
         }
     }
 }
-/// The hot loop: the shader's span loop ([`Shader::shade_span`]).
-///
-/// Kept out of line: inside the big per-triangle function its loop
-/// variables would be spilled to the stack; alone it keeps them in registers.
-#[inline(never)]
+/// The hot loop: the shader's span loop ([`Shader::shade_span`]), out of
+/// line ([`fill_apart`]) unless the shader's loop is out of line already.
+#[inline(always)]
 fn fill<S: Shader<N>, const N: usize, const DEPTH: bool>(
+    shader: &S,
+    pixels: &mut [S::Color],
+    depth: &mut [u16],
+    s: Sample<N>,
+    dv: [Step; N],
+    dz: i32,
+) {
+    if S::SPAN_LOOP_OUT_OF_LINE {
+        shader.shade_span::<DEPTH>(pixels, depth, s.var, dv, s.z, dz);
+    } else {
+        fill_apart::<S, N, DEPTH>(shader, pixels, depth, s, dv, dz);
+    }
+}
+
+/// [`fill`] kept out of line: inside the row's function its loop variables
+/// would be spilled to the stack; alone it keeps them in registers.
+#[inline(never)]
+fn fill_apart<S: Shader<N>, const N: usize, const DEPTH: bool>(
     shader: &S,
     pixels: &mut [S::Color],
     depth: &mut [u16],

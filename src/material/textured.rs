@@ -165,6 +165,9 @@ impl<'a, C: Texel> Unfiltered<'a, C> {
 
 impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
     type Color = C;
+    // (Not on ARMv6-M, where the loop spills either way: there the one
+    // call per span is the span stage's.)
+    const SPAN_LOOP_OUT_OF_LINE: bool = cfg!(not(fixel_mul16));
     fn triangle(&self, corners: &[Corner; 3]) -> [[i32; 2]; 3] {
         self.sampler
             .varyings::<Nearest>(corners.each_ref().map(|c| c.uv))
@@ -207,7 +210,7 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
         // registers spill either way: there they would only add code.)
         if cfg!(not(fixel_mul16)) {
             square_tables!(table, lw, lh, C, |table, L| {
-                let texel = |u: u32, v: u32| {
+                let texel = move |u: u32, v: u32| {
                     let i = ((v >> 16) & ((1 << L) - 1)) << L | ((u >> 16) & ((1 << L) - 1));
                     table.get(i as usize).copied().unwrap_or(t.fallback)
                 };
@@ -220,7 +223,7 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
             // its whole part are the index's row bits, in place, so a texel
             // is two masks, an `or` and a load.
             let (v, dv) = (v << lw, dv << lw);
-            let texel = |u: u32, v: u32| {
+            let texel = move |u: u32, v: u32| {
                 // v's row bits with u's column bits in the low `lw`.
                 let i = (v >> 16) ^ (((v >> 16) ^ (u >> 16)) & mw);
                 let i = i as usize & last;
@@ -228,7 +231,7 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
             };
             nearest_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
         } else {
-            let texel = |u: u32, v: u32| {
+            let texel = move |u: u32, v: u32| {
                 let i = (((v >> 16) << lw) | ((u >> 16) & mw)) as usize & last;
                 table.get(i).copied().unwrap_or(t.fallback)
             };
@@ -327,42 +330,56 @@ impl<C: Texel, F: Filter> Shader<2> for Filtered<'_, C, F> {
         z: DepthFine,
         dz: i32,
     ) {
-        let fallback = self.sampler.texture.fallback;
-        let pow2 = self.sampler.pow2_repeat;
-        let Some((Pow2 { table, lw, lh }, last)) =
-            pow2.and_then(|p| Some((p, p.table.len().checked_sub(1)?)))
-        else {
-            return filtered_span_general::<C, F, DEPTH>(self, pixels, depth, var, step, z, dz);
-        };
-        let ((u, v), (du, dv)) = texel_steps(var, step);
-        let frac = |x: u32| F::weight((x >> TEXEL16_SHIFT) & ((1 << TEXEL_FRAC_BITS) - 1));
-        // The four texels of a table whose columns are the low `lw` bits of
-        // an index (mask `mw`) and whose rows are the rest (mask `rows`).
-        macro_rules! texel {
-            ($table:expr, $lw:expr, $mw:expr, $rows:expr, $last:expr) => {
-                |u: u32, v: u32| {
-                    let (x0, y0) = ((u >> 16) & $mw, ((v >> 16) << $lw) & $rows);
-                    let (x1, y1) = ((x0 + 1) & $mw, y0.wrapping_add($mw + 1) & $rows);
-                    let at = |i: u32| $table.get(i as usize & $last).copied().unwrap_or(fallback);
-                    let c = [at(y0 | x0), at(y0 | x1), at(y1 | x0), at(y1 | x1)];
-                    C::mean4(c, bilinear_weights(frac(u), frac(v)))
-                }
-            };
-        }
-        // The common square sizes with their masks as constants, which
-        // frees three registers of the loop (not on ARMv6-M: see Unfiltered).
-        if cfg!(not(fixel_mul16)) {
-            square_tables!(table, lw, lh, C, |table, L| {
-                const MW: u32 = (1 << L) - 1;
-                let texel = texel!(table, L, MW, MW << L, (1usize << (2 * L)) - 1);
-                return nearest_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
-            });
-        }
-        let mw = (1u32 << lw) - 1;
-        let rows = last as u32 & !mw;
-        let texel = texel!(table, lw, mw, rows, last);
-        nearest_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
+        filtered_span::<C, F, DEPTH>(self, pixels, depth, var, step, z, dz);
     }
+}
+
+/// [`Filtered`]'s span loop.
+#[inline(always)]
+fn filtered_span<C: Texel, F: Filter, const DEPTH: bool>(
+    shader: &Filtered<'_, C, F>,
+    pixels: &mut [C],
+    depth: &mut [u16],
+    var: [i32; 2],
+    step: [Step; 2],
+    z: DepthFine,
+    dz: i32,
+) {
+    let fallback = shader.sampler.texture.fallback;
+    let pow2 = shader.sampler.pow2_repeat;
+    let Some((Pow2 { table, lw, lh }, last)) =
+        pow2.and_then(|p| Some((p, p.table.len().checked_sub(1)?)))
+    else {
+        return filtered_span_general::<C, F, DEPTH>(shader, pixels, depth, var, step, z, dz);
+    };
+    let ((u, v), (du, dv)) = texel_steps(var, step);
+    let frac = |x: u32| F::weight((x >> TEXEL16_SHIFT) & ((1 << TEXEL_FRAC_BITS) - 1));
+    // The four texels of a table whose columns are the low `lw` bits of
+    // an index (mask `mw`) and whose rows are the rest (mask `rows`).
+    macro_rules! texel {
+        ($table:expr, $lw:expr, $mw:expr, $rows:expr, $last:expr) => {
+            move |u: u32, v: u32| {
+                let (x0, y0) = ((u >> 16) & $mw, ((v >> 16) << $lw) & $rows);
+                let (x1, y1) = ((x0 + 1) & $mw, y0.wrapping_add($mw + 1) & $rows);
+                let at = |i: u32| $table.get(i as usize & $last).copied().unwrap_or(fallback);
+                let c = [at(y0 | x0), at(y0 | x1), at(y1 | x0), at(y1 | x1)];
+                C::mean4(c, bilinear_weights(frac(u), frac(v)))
+            }
+        };
+    }
+    // The common square sizes with their masks as constants, which
+    // frees three registers of the loop (not on ARMv6-M: see Unfiltered).
+    if cfg!(not(fixel_mul16)) {
+        square_tables!(table, lw, lh, C, |table, L| {
+            const MW: u32 = (1 << L) - 1;
+            let texel = texel!(table, L, MW, MW << L, (1usize << (2 * L)) - 1);
+            return span_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
+        });
+    }
+    let mw = (1u32 << lw) - 1;
+    let rows = last as u32 & !mw;
+    let texel = texel!(table, lw, mw, rows, last);
+    span_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
 }
 
 /// The provided span loop for [`Filtered`] (tables that are not
@@ -397,11 +414,28 @@ fn texel_steps(var: [i32; 2], step: [Step; 2]) -> ((u32, u32), (u32, u32)) {
     )
 }
 
+/// [`Unfiltered`]'s pow2 span loop ([`span_loop`]) out of line: alone it
+/// keeps the texel's table, the steps and depth in registers (on ARMv6-M
+/// inlined into the span stage's call: see `SPAN_LOOP_OUT_OF_LINE`).
+#[cfg_attr(fixel_mul16, inline(always))]
+#[cfg_attr(not(fixel_mul16), inline(never))]
+fn nearest_loop<C: Texel, const DEPTH: bool>(
+    pixels: &mut [C],
+    depth: &mut [u16],
+    uv: (u32, u32),
+    duv: (u32, u32),
+    z: DepthFine,
+    dz: i32,
+    texel: impl Fn(u32, u32) -> C,
+) {
+    span_loop::<C, DEPTH>(pixels, depth, uv, duv, z, dz, texel);
+}
+
 /// The pow2 span loop of [`Unfiltered`] and [`Filtered`]: `texel(u, v)` at
 /// each pixel that passes the depth test, `u`, `v` (16.16) and depth
 /// stepping by constants.
 #[inline(always)]
-fn nearest_loop<C: Texel, const DEPTH: bool>(
+fn span_loop<C: Texel, const DEPTH: bool>(
     pixels: &mut [C],
     depth: &mut [u16],
     (mut u, mut v): (u32, u32),
