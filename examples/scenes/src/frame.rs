@@ -142,7 +142,7 @@ impl Scenes {
         storage: &'s mut [u16],
         caches: &mut SceneCaches,
         band_rows: usize,
-    ) -> Result<SceneBins<'s>, fixel::Error> {
+    ) -> Result<SceneBins<'s, '_>, fixel::Error> {
         if scene.int {
             self.sphere_floor
                 .bin::<IntVertices>(storage, caches, band_rows)
@@ -158,7 +158,7 @@ impl Scenes {
         &self,
         scene: Scene,
         fb: &mut Framebuffer<'_, Rgb565>,
-        bins: &SceneBins<'_>,
+        bins: &SceneBins<'_, '_>,
         caches: &mut SceneCaches,
     ) -> Stats {
         self.draw_with(scene, fb, Some((bins, caches)))
@@ -168,7 +168,7 @@ impl Scenes {
         &self,
         scene: Scene,
         fb: &mut Framebuffer<'_, Rgb565>,
-        mut bins: Option<(&SceneBins<'_>, &mut SceneCaches)>,
+        mut bins: Option<(&SceneBins<'_, '_>, &mut SceneCaches)>,
     ) -> Stats {
         let Ok(tex) = Texture::new(&TEXTURE[..], TEX, TEX) else {
             return Stats::default();

@@ -5,8 +5,8 @@
 use embedded_graphics_core::pixelcolor::Rgb565;
 use fixel::mode::{AnyDepth, VertexPath};
 use fixel::{
-    Bins, Camera, Cull, DrawOptions, Error, Framebuffer, Interp, Mat4, MeshBuf, Shader, Stats,
-    VertexCache, draw, draw_binned_cached,
+    Bins, Camera, Cull, DrawOptions, Error, Framebuffer, Interp, Mat4, Mesh, MeshBuf, Shader,
+    Stats, VertexCache, draw, draw_binned_cached,
 };
 
 /// Screen width.
@@ -107,7 +107,7 @@ impl SphereFloor {
         storage: &'s mut [u16],
         caches: &mut SceneCaches,
         band_rows: usize,
-    ) -> Result<SceneBins<'s>, Error> {
+    ) -> Result<SceneBins<'s, '_>, Error> {
         let opts = Self::options::<V>(Interp::Perspective);
         let (a, b) = storage.split_at_mut(storage.len() / 4);
         let floor = self.floor.mesh()?;
@@ -135,6 +135,8 @@ impl SphereFloor {
                 HEIGHT,
                 band_rows,
             )?,
+            meshes: [floor, sphere],
+            sphere_mvp: mvp,
         })
     }
 
@@ -145,21 +147,16 @@ impl SphereFloor {
         fb: &mut Framebuffer<'_, Rgb565>,
         shader: &S,
         interp: Interp,
-        bins: &SceneBins<'_>,
+        bins: &SceneBins<'_, '_>,
         caches: &mut SceneCaches,
     ) -> Stats {
         let opts = Self::options::<V>(interp);
-        let mut stats = Stats::default();
-        if let Ok(floor) = self.floor.mesh() {
-            let vp = &self.view_projection;
-            let c = &mut caches.floor;
-            stats += draw_binned_cached(fb, c, &floor, vp, shader, &opts, &bins.floor);
-        }
-        if let Ok(sphere) = self.sphere.mesh() {
-            let mvp = self.view_projection.mul(&self.sphere_model);
-            let c = &mut caches.sphere;
-            stats += draw_binned_cached(fb, c, &sphere, &mvp, shader, &opts, &bins.sphere);
-        }
+        let [floor, sphere] = &bins.meshes;
+        let vp = &self.view_projection;
+        let c = &mut caches.floor;
+        let mut stats = draw_binned_cached(fb, c, floor, vp, shader, &opts, &bins.floor);
+        let (c, mvp) = (&mut caches.sphere, &bins.sphere_mvp);
+        stats += draw_binned_cached(fb, c, sphere, mvp, shader, &opts, &bins.sphere);
         stats
     }
 
@@ -211,9 +208,14 @@ impl Default for SceneCaches {
     }
 }
 
-/// Per-band triangle lists of the scene's two meshes (up to 16 bands).
+/// Per-band triangle lists of the scene's two meshes (up to 16 bands),
+/// with the validated meshes and the sphere's matrix they were made from:
+/// the bands draw from these, so a mesh is validated once per frame, not
+/// once per band (validation walks every index).
 #[derive(Debug)]
-pub struct SceneBins<'s> {
+pub struct SceneBins<'s, 'm> {
     floor: Bins<'s, 16>,
     sphere: Bins<'s, 16>,
+    meshes: [Mesh<'m>; 2],
+    sphere_mvp: Mat4,
 }
