@@ -165,7 +165,7 @@ impl<'s, const B: usize> Bins<'s, B> {
         for t in 0..n {
             let range = band_range(&mut stage, mesh, t, cull, height, band_rows);
             if let Some((b0, b1)) = range {
-                for c in &mut counts[b0..=b1] {
+                for c in counts.get_mut(b0..=b1).unwrap_or_default() {
                     *c += 1;
                 }
             }
@@ -198,7 +198,7 @@ impl<'s, const B: usize> Bins<'s, B> {
                 None => band_range(&mut stage, mesh, t, cull, height, band_rows),
             };
             if let Some((b0, b1)) = range {
-                for f in &mut fill[b0..=b1] {
+                for f in fill.get_mut(b0..=b1).unwrap_or_default() {
                     if let Some(slot) = storage.get_mut(*f as usize) {
                         *slot = t as u16;
                     }

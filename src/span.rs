@@ -297,15 +297,18 @@ impl ColBounds {
         let l = (0..3).find(|&k| edges[k].a > 0).unwrap_or(0);
         let r = (0..3).find(|&k| edges[k].a < 0).unwrap_or(1);
         let x = 3usize.wrapping_sub(l).wrapping_sub(r).min(2);
+        // (Each index under 3 as the compiler sees it: no bounds check.)
+        let order = [l, r, x].map(|k| k.min(2));
         ColBounds {
-            order: [l, r, x],
-            third_left: edges[x].a >= 0,
+            order,
+            third_left: edges[order[2]].a >= 0,
         }
     }
 
     /// The three bounds at row `py`.
     fn at(&self, edges: &[Edge; 3], py: i32) -> [ColDda; 3] {
-        let [l, r, x] = self.order;
+        // (Under 3 as the compiler sees it: no bounds check, no panic path.)
+        let [l, r, x] = self.order.map(|k| k.min(2));
         let right = if edges[r].a < 0 {
             ColDda::new(&edges[r], py)
         } else {
@@ -329,21 +332,29 @@ fn row_range<const N: usize>(tri: &Triangle<N>, y_first: i32, y_last: i32) -> Op
         }
         // Covered iff v + n b >= 0 on row ya + n (b: the edge's change per row).
         let v = e.b * i64::from(ya) + e.c + e.bias;
+        // (`checked_div`, never `None` here, so that no panic path is
+        // compiled in; b and v are far inside the i64 range.)
         let (lo, hi) = if e.b > 0 {
             // n >= ceil(-v / b)
-            let n = if v >= 0 { 0 } else { (e.b - 1 - v) / e.b };
+            let n = if v >= 0 {
+                0
+            } else {
+                (e.b - 1 - v).checked_div(e.b).unwrap_or(0)
+            };
             (i64::from(ya) + n, i64::from(yb))
         } else if e.b < 0 && v >= 0 {
             // n <= floor(v / -b)
-            (i64::from(ya), i64::from(ya) + v / -e.b)
+            let n = v.checked_div(e.b.wrapping_neg()).unwrap_or(0);
+            (i64::from(ya), i64::from(ya) + n)
         } else if e.b == 0 && v >= 0 {
             (i64::from(ya), i64::from(yb))
         } else {
             return None;
         };
-        // Within [ya, yb] after the clamps, so the narrowing is exact.
-        ya = lo.clamp(i64::from(ya), i64::from(yb) + 1) as i32;
-        yb = hi.clamp(i64::from(ya) - 1, i64::from(yb)) as i32;
+        // Within [ya, yb + 1] and [ya - 1, yb] (max then min: `clamp` has
+        // a panic path), so the narrowing is exact.
+        ya = lo.max(i64::from(ya)).min(i64::from(yb) + 1) as i32;
+        yb = hi.min(i64::from(yb)).max(i64::from(ya) - 1) as i32;
     }
     (ya <= yb).then_some((ya, yb))
 }
