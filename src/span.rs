@@ -2,7 +2,7 @@
 //! each row's covered pixels exactly, and step depth and varyings along them.
 //!
 //! Row bounds come from the edge functions by exact integer floor division,
-//! stepped row to row (no divide per row). Along a row the values are exact
+//! stepped row to row in 32 bits (no divide per row; [`walk_rows`]). Along a row the values are exact
 //! at the span's endpoints — every pixel ([`Interp::Perspective`]), or every
 //! N-th pixel and the last ([`Interp::Span8`] ... [`Interp::Span32`], and
 //! [`Interp::Affine`] with equal `1/h`, every 32nd) — and linear in between.
