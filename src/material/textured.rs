@@ -330,56 +330,42 @@ impl<C: Texel, F: Filter> Shader<2> for Filtered<'_, C, F> {
         z: DepthFine,
         dz: i32,
     ) {
-        filtered_span::<C, F, DEPTH>(self, pixels, depth, var, step, z, dz);
-    }
-}
-
-/// [`Filtered`]'s span loop.
-#[inline(always)]
-fn filtered_span<C: Texel, F: Filter, const DEPTH: bool>(
-    shader: &Filtered<'_, C, F>,
-    pixels: &mut [C],
-    depth: &mut [u16],
-    var: [i32; 2],
-    step: [Step; 2],
-    z: DepthFine,
-    dz: i32,
-) {
-    let fallback = shader.sampler.texture.fallback;
-    let pow2 = shader.sampler.pow2_repeat;
-    let Some((Pow2 { table, lw, lh }, last)) =
-        pow2.and_then(|p| Some((p, p.table.len().checked_sub(1)?)))
-    else {
-        return filtered_span_general::<C, F, DEPTH>(shader, pixels, depth, var, step, z, dz);
-    };
-    let ((u, v), (du, dv)) = texel_steps(var, step);
-    let frac = |x: u32| F::weight((x >> TEXEL16_SHIFT) & ((1 << TEXEL_FRAC_BITS) - 1));
-    // The four texels of a table whose columns are the low `lw` bits of
-    // an index (mask `mw`) and whose rows are the rest (mask `rows`).
-    macro_rules! texel {
-        ($table:expr, $lw:expr, $mw:expr, $rows:expr, $last:expr) => {
-            move |u: u32, v: u32| {
-                let (x0, y0) = ((u >> 16) & $mw, ((v >> 16) << $lw) & $rows);
-                let (x1, y1) = ((x0 + 1) & $mw, y0.wrapping_add($mw + 1) & $rows);
-                let at = |i: u32| $table.get(i as usize & $last).copied().unwrap_or(fallback);
-                let c = [at(y0 | x0), at(y0 | x1), at(y1 | x0), at(y1 | x1)];
-                C::mean4(c, bilinear_weights(frac(u), frac(v)))
-            }
+        let fallback = self.sampler.texture.fallback;
+        let pow2 = self.sampler.pow2_repeat;
+        let Some((Pow2 { table, lw, lh }, last)) =
+            pow2.and_then(|p| Some((p, p.table.len().checked_sub(1)?)))
+        else {
+            return filtered_span_general::<C, F, DEPTH>(self, pixels, depth, var, step, z, dz);
         };
+        let ((u, v), (du, dv)) = texel_steps(var, step);
+        let frac = |x: u32| F::weight((x >> TEXEL16_SHIFT) & ((1 << TEXEL_FRAC_BITS) - 1));
+        // The four texels of a table whose columns are the low `lw` bits of
+        // an index (mask `mw`) and whose rows are the rest (mask `rows`).
+        macro_rules! texel {
+            ($table:expr, $lw:expr, $mw:expr, $rows:expr, $last:expr) => {
+                move |u: u32, v: u32| {
+                    let (x0, y0) = ((u >> 16) & $mw, ((v >> 16) << $lw) & $rows);
+                    let (x1, y1) = ((x0 + 1) & $mw, y0.wrapping_add($mw + 1) & $rows);
+                    let at = |i: u32| $table.get(i as usize & $last).copied().unwrap_or(fallback);
+                    let c = [at(y0 | x0), at(y0 | x1), at(y1 | x0), at(y1 | x1)];
+                    C::mean4(c, bilinear_weights(frac(u), frac(v)))
+                }
+            };
+        }
+        // The common square sizes with their masks as constants, which
+        // frees three registers of the loop (not on ARMv6-M: see Unfiltered).
+        if cfg!(not(fixel_mul16)) {
+            square_tables!(table, lw, lh, C, |table, L| {
+                const MW: u32 = (1 << L) - 1;
+                let texel = texel!(table, L, MW, MW << L, (1usize << (2 * L)) - 1);
+                return span_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
+            });
+        }
+        let mw = (1u32 << lw) - 1;
+        let rows = last as u32 & !mw;
+        let texel = texel!(table, lw, mw, rows, last);
+        span_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
     }
-    // The common square sizes with their masks as constants, which
-    // frees three registers of the loop (not on ARMv6-M: see Unfiltered).
-    if cfg!(not(fixel_mul16)) {
-        square_tables!(table, lw, lh, C, |table, L| {
-            const MW: u32 = (1 << L) - 1;
-            let texel = texel!(table, L, MW, MW << L, (1usize << (2 * L)) - 1);
-            return span_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
-        });
-    }
-    let mw = (1u32 << lw) - 1;
-    let rows = last as u32 & !mw;
-    let texel = texel!(table, lw, mw, rows, last);
-    span_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
 }
 
 /// The provided span loop for [`Filtered`] (tables that are not
