@@ -2,10 +2,11 @@
 //! each row's covered pixels exactly, and step depth and varyings along them.
 //!
 //! Row bounds come from the edge functions by exact integer floor division,
-//! stepped row to row in 32 bits (no divide per row; [`walk_rows`]). Along a row the values are exact
-//! at the span's endpoints — every pixel ([`Interp::Perspective`]), or every
-//! N-th pixel and the last ([`Interp::Span8`] ... [`Interp::Span32`], and
-//! [`Interp::Affine`] with equal `1/h`, every 32nd) — and linear in between.
+//! stepped row to row in 32 bits (no divide per row; [`walk_rows`]). Along
+//! a row the values are exact at the span's endpoints — every pixel
+//! ([`Interp::Perspective`]), or every N-th pixel and the last
+//! ([`Interp::Span8`] ... [`Interp::Span32`], and [`Interp::Affine`] with
+//! equal `1/h`, every 32nd) — and linear in between.
 //! Every value depends only on the pixel and the triangle, never on where a
 //! band starts, so bands put together equal the full frame bit for bit.
 
@@ -197,7 +198,9 @@ impl Bound {
 }
 
 /// The covered pixels of each row of `tri` between screen rows `y_first` and
-/// `y_last` (inclusive), as `(py, x_first, x_last)`, in order.
+/// `y_last` (inclusive), as `(py, x_first, x_last)`, in order: the row
+/// walk in 64 bits, the reference the raster's 32-bit walk (`walk_rows`)
+/// is tested against.
 pub fn rows<const N: usize>(
     tri: &Triangle<N>,
     y_first: i32,
