@@ -299,7 +299,7 @@ impl ColBounds {
         // bounds are fixed (see `at`).
         let l = (0..3).find(|&k| edges[k].a > 0).unwrap_or(0);
         let r = (0..3).find(|&k| edges[k].a < 0).unwrap_or(1);
-        let x = 3usize.wrapping_sub(l).wrapping_sub(r).min(2);
+        let x = 3usize.wrapping_sub(l).wrapping_sub(r);
         // (Each index under 3 as the compiler sees it: no bounds check.)
         let order = [l, r, x].map(|k| k.min(2));
         ColBounds {
@@ -503,7 +503,7 @@ fn draw_row<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpolation>(
         Some(d) if DEPTH => d.get_mut(a..b).unwrap_or_default(),
         _ => &mut [],
     };
-    // (Rows and columns are within the screen, under MAX_SCREEN = 2^15.)
+    // (Rows and columns are within the screen, under MAX_SCREEN <= 2^16.)
     let (x, y) = (xl as u16, py as u16);
     let at = |f: &BaryFn, k: usize| {
         let row = if CARRY_ROWS {
