@@ -131,7 +131,9 @@ impl FloorDda {
 }
 
 /// `(floor(n / d), n mod d)` for `d > 0`, with a 32-bit divide when the
-/// operands fit (a single instruction on Cortex-M3 and up).
+/// operands fit: a single instruction on Cortex-M3 and up, the SIO divider
+/// on an RP2040 with `rp2040-hal` (which supplies the division helpers),
+/// software elsewhere; the same exact quotient on all of them.
 #[inline]
 fn floor_divmod(n: i64, d: i64) -> (i64, i64) {
     // `checked_` so that no panic path is compiled in (d is never 0 here).

@@ -9,6 +9,13 @@
 //! GPIO20 RESET; backlight to 3V3. Build with `cargo build --release` in
 //! this directory (thumbv6m-none-eabi, see `.cargo/config.toml`) and flash
 //! the ELF with `elf2uf2-rs` or a debug probe.
+//!
+//! fixel's 32-bit divisions (the row walk's edge quotients, about 2,100 per
+//! frame of the benchmark scene) run on the RP2040's SIO divider with no
+//! code here: `rp2040-hal`, with its default features, defines the EABI's
+//! division helpers as its SIO routines. The quotient is the exact one
+//! either way, so the frame's bits are those of the host and of any other
+//! core. `bash check-divider.sh` checks this image for it (CI runs it).
 
 #![no_std]
 #![no_main]
