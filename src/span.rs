@@ -637,6 +637,17 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
 ) {
     let len_all = pixels.len();
     let seg = 1usize << log2;
+    if !cfg!(fixel_small) && len_all == 1 {
+        // One pixel (a row in six here): its knot, and a step of 0, as the
+        // loop below takes them.
+        let a = Sample {
+            var: tri.resolve(start),
+            z,
+        };
+        let dd: &mut [u16] = if DEPTH { depth } else { &mut [] };
+        fill::<S, N, DEPTH>(shader, pixels, dd, a, [0; N], tri.dz_dx);
+        return;
+    }
     if !cfg!(fixel_small) && (2..=seg).contains(&len_all) {
         // One segment (most rows): its two knots, as the loop below takes
         // them, without the loop's bookkeeping. (Two more copies of the
