@@ -437,11 +437,22 @@ fn clz64_halves(x: u64) -> u32 {
     }
 }
 
+/// The leading zeros of each byte value (8 for 0).
+const CLZ8: [u8; 256] = {
+    let mut t = [0u8; 256];
+    let mut i = 0;
+    while i < 256 {
+        t[i] = (i as u8).leading_zeros() as u8;
+        i += 1;
+    }
+    t
+};
+
+/// `x.leading_zeros()` without a CLZ instruction (ARMv6-M has none): two
+/// halving steps, then a table of the top byte's (zero gives 32: 16 + 8 +
+/// 8).
 #[inline(always)]
 fn clz_search(x: u32) -> u32 {
-    if x == 0 {
-        return 32;
-    }
     let (mut x, mut n) = (x, 0);
     if x >> 16 == 0 {
         n += 16;
@@ -451,18 +462,7 @@ fn clz_search(x: u32) -> u32 {
         n += 8;
         x <<= 8;
     }
-    if x >> 28 == 0 {
-        n += 4;
-        x <<= 4;
-    }
-    if x >> 30 == 0 {
-        n += 2;
-        x <<= 2;
-    }
-    if x >> 31 == 0 {
-        n += 1;
-    }
-    n
+    n + u32::from(CLZ8[(x >> 24) as usize])
 }
 
 // a = ah 2^16 + al with al in [0, 2^16) and ah the arithmetic shift (signed),
@@ -625,6 +625,22 @@ mod tests {
                 mul_uu_halves(a as u32, b as u32),
                 u64::from(a as u32) * u64::from(b as u32)
             );
+        }
+    }
+
+    /// The leading-zero counts without CLZ, at every count: each bit
+    /// length, with the bits below it all clear, all set and mixed.
+    #[test]
+    fn leading_zeros_at_every_bit_length() {
+        for k in 0..=64u32 {
+            let top = if k == 0 { 0 } else { 1u64 << (k - 1) };
+            let below = top.wrapping_sub(1) & !top;
+            for x in [top, top | below, top | (below & 0x5555_5555_5555_5555)] {
+                assert_eq!(clz64_halves(x), x.leading_zeros(), "{x:#x}");
+                if k <= 32 {
+                    assert_eq!(clz_search(x as u32), (x as u32).leading_zeros(), "{x:#x}");
+                }
+            }
         }
     }
 
