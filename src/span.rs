@@ -161,7 +161,10 @@ impl Bound {
     /// The bound of `e` at row `py`, ready to step down.
     fn new(e: &Edge, py: i32) -> Bound {
         // Covered iff a px + (b py + c + bias) >= 0.
-        let rest = e.b * i64::from(py) + e.c + e.bias;
+        // (Rows are within the screen, under MAX_SCREEN <= 2^16: on ARMv6-M
+        // the product is two 16-bit halves' where an i64 one is a library
+        // call.)
+        let rest = mul_wrapping_short(e.b, py as u16) + e.c + e.bias;
         if e.a > 0 {
             // px >= ceil(-rest / a) = floor((a - 1 - rest) / a)
             Bound::Left(FloorDda::new(e.a - 1 - rest, -e.b, e.a))
@@ -336,7 +339,7 @@ fn row_range<const N: usize>(tri: &Triangle<N>, y_first: i32, y_last: i32) -> Op
             continue;
         }
         // Covered iff v + n b >= 0 on row ya + n (b: the edge's change per row).
-        let v = e.b * i64::from(ya) + e.c + e.bias;
+        let v = mul_wrapping_short(e.b, ya as u16) + e.c + e.bias;
         // (`checked_div`, never `None` here, so that no panic path is
         // compiled in; b and v are far inside the i64 range.)
         let (lo, hi) = if e.b > 0 {
