@@ -555,6 +555,30 @@ pub(crate) fn depth_step(f: [i64; 2], dz: [i32; 2], mant: u32, rs: i32) -> i32 {
     (t.clamp(-(1 << 40), 1 << 40) << zk).clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
 }
 
+/// The shift that brings `Q`'s top bit to bit 29 at a knot
+/// ([`Triangle::resolve`]): in 7..=31 on the triangle; beyond it, where
+/// `Q` may be anything, the same formula, masked to 0..=31.
+#[inline(always)]
+pub fn knot_shift(q: i64) -> u32 {
+    34u32.wrapping_sub(clz64(q as u64)) & 31
+}
+
+/// The weights `P_1 / Q`, `P_2 / Q` in 2.30 from `Q`, `P_1`, `P_2` shifted
+/// alike ([`knot_shift`]): `den` the shifted `Q` with its bit 29 set and
+/// bit 30 clear, `p1`, `p2` the low 32 bits of the shifted `P_k`. One
+/// normalised reciprocal and two products.
+#[inline(always)]
+pub fn knot_weights(den: u32, p1: i32, p2: i32) -> [Bary; 2] {
+    // 2^61 / (4 den) = 2^59 / den, in (2^29, 2^30] (within 3 units).
+    let r = (recip_knot(den << 2) >> 2) as i32;
+    // The weights P_k / Q in 2.30: p_k r / 2^29 (|p_k r| < 2^60 on the
+    // triangle).
+    [
+        shr_low32_short(mul_ii(p1, r), 29),
+        shr_low32_short(mul_ii(p2, r), 29),
+    ]
+}
+
 impl<const N: usize> Triangle<N> {
     /// `P_1`, `P_2`, `Q` at the centre of pixel `(px, py)`.
     #[inline(always)]
@@ -580,36 +604,38 @@ impl<const N: usize> Triangle<N> {
     /// reciprocal, two weights and, per varying, two 32 x 32-bit products.
     #[inline(always)]
     pub fn resolve(&self, p: &Planes) -> [i32; N] {
+        if N == 0 {
+            return self.var0;
+        }
+        // Q, P_1, P_2 shifted alike so that Q's top bit is bit 29: Q is
+        // in [2^36, 2^61) on the triangle (D' >= 2^36, each w_k >= 1),
+        // so the shift is in 7..=31, and |P_1| + |P_2| <= Q there. The
+        // den's bits 29 and 30 are forced (a no-op on the triangle;
+        // beyond, where a clamped value is drawn, they keep every
+        // range below).
+        let s = knot_shift(p[2]);
+        let den = (shr_low32_short(p[2], s) as u32 & ((1 << 30) - 1)) | 1 << 29;
+        let (p1, p2) = (shr_low32_short(p[0], s), shr_low32_short(p[1], s));
+        self.mix(knot_weights(den, p1, p2))
+    }
+
+    /// The varyings at a pixel whose weights `P_k / Q` are `[l1, l2]`
+    /// ([`knot_weights`]), clamped to the corners' range.
+    #[inline(always)]
+    pub fn mix(&self, [l1, l2]: [Bary; 2]) -> [i32; N] {
         let mut var = self.var0;
-        if N > 0 {
-            // Q, P_1, P_2 shifted alike so that Q's top bit is bit 29: Q is
-            // in [2^36, 2^62) on the triangle (D' >= 2^36, each w_k >= 1),
-            // so the shift is in 7..=31, and |P_1| + |P_2| <= Q there. The
-            // den's bits 29 and 30 are forced (a no-op on the triangle;
-            // beyond, where a clamped value is drawn, they keep every
-            // range below).
-            let s = 34u32.wrapping_sub(clz64(p[2] as u64)) & 31;
-            let den = (shr_low32_short(p[2], s) as u32 & ((1 << 30) - 1)) | 1 << 29;
-            let (p1, p2) = (shr_low32_short(p[0], s), shr_low32_short(p[1], s));
-            // 2^61 / (4 den) = 2^59 / den, in (2^29, 2^30] (within 3 units).
-            let r = (recip_knot(den << 2) >> 2) as i32;
-            // The weights P_k / Q in 2.30: p_k r / 2^29 (|p_k r| < 2^60 on
-            // the triangle).
-            let l1: Bary = shr_low32_short(mul_ii(p1, r), 29);
-            let l2: Bary = shr_low32_short(mul_ii(p2, r), 29);
-            for k in 0..N {
-                // sum_k l_k (a_k - a_0) / 2^30: each product under 2^61 in
-                // magnitude (|l_k| <= 2^30 and |a_k - a_0| < 2^31 on the
-                // triangle; beyond it the sum wraps and is clamped below).
-                let num = mul_ii(l1, self.dvar[0][k]).wrapping_add(mul_ii(l2, self.dvar[1][k]));
-                let q = shr_low32_short(num, 30);
-                // The clamp to the corners' range only acts beyond the
-                // triangle's unsnapped edges (pixels the snap adds); max and
-                // min rather than `clamp`, which has a panic path.
-                // On the triangle q and var0 + q fit an i32 (beyond, the
-                // wrapped value is clamped like any other).
-                var[k] = self.var0[k].wrapping_add(q).max(self.lo[k]).min(self.hi[k]);
-            }
+        for k in 0..N {
+            // sum_k l_k (a_k - a_0) / 2^30: each product under 2^61 in
+            // magnitude (|l_k| <= 2^30 and |a_k - a_0| < 2^31 on the
+            // triangle; beyond it the sum wraps and is clamped below).
+            let num = mul_ii(l1, self.dvar[0][k]).wrapping_add(mul_ii(l2, self.dvar[1][k]));
+            let q = shr_low32_short(num, 30);
+            // The clamp to the corners' range only acts beyond the
+            // triangle's unsnapped edges (pixels the snap adds); max and
+            // min rather than `clamp`, which has a panic path.
+            // On the triangle q and var0 + q fit an i32 (beyond, the
+            // wrapped value is clamped like any other).
+            var[k] = self.var0[k].wrapping_add(q).max(self.lo[k]).min(self.hi[k]);
         }
         var
     }

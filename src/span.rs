@@ -14,7 +14,9 @@ use crate::formats::{
     DEPTH_FINE_BITS, DepthFine, Step, mul_iu, mul_wrapping_short, step_from_fixed,
 };
 use crate::mode::Interpolation;
-use crate::setup::{BaryFn, Edge, Planes, Sample, Triangle, planes_add, z_of};
+use crate::setup::{
+    BaryFn, Edge, Planes, Sample, Triangle, knot_shift, knot_weights, planes_add, z_of,
+};
 use crate::{Framebuffer, Shader};
 
 /// How attributes are interpolated along a row.
@@ -593,9 +595,10 @@ where
 }
 
 /// Exact perspective at every pixel: the planes step right by exact
-/// integer increments and the mean is taken at each pixel; depth steps by
-/// its exact change per pixel. Out of line: its loop keeps more of its
-/// state in registers than inside the row walk.
+/// integer increments and the mean is taken at each pixel ([`Run`]: the
+/// shifted planes themselves step, so a pixel needs no normalisation);
+/// depth steps by its exact change per pixel. Out of line: its loop keeps
+/// more of its state in registers than inside the row walk.
 #[inline(never)]
 fn per_pixel<S: Shader<N>, const N: usize, const DEPTH: bool>(
     tri: &Triangle<N>,
@@ -605,24 +608,132 @@ fn per_pixel<S: Shader<N>, const N: usize, const DEPTH: bool>(
     pixels: &mut [S::Color],
     depth: &mut [u16],
 ) {
-    let mut p = *start;
     let d = tri.planes_step(1);
-    if DEPTH {
-        let (mut z, dz) = (z, tri.dz_dx as u32);
-        for (px, zb) in pixels.iter_mut().zip(depth.iter_mut()) {
-            let sz = (z >> DEPTH_FINE_BITS) as u16;
-            if sz < *zb {
-                *zb = sz;
-                *px = shader.shade(&tri.resolve(&p));
-            }
-            p = planes_add(p, d);
-            z = z.wrapping_add(dz);
-        }
+    let dz = tri.dz_dx as u32;
+    let n = if DEPTH {
+        pixels.len().min(depth.len())
     } else {
-        for px in pixels.iter_mut() {
-            *px = shader.shade(&tri.resolve(&p));
-            p = planes_add(p, d);
+        pixels.len()
+    };
+    let mut i = 0;
+    while i < n {
+        // (Pixel offsets are under MAX_SCREEN <= 2^16.)
+        let p = planes_add(*start, tri.planes_step(i as u16));
+        let zi = z.wrapping_add(dz.wrapping_mul(i as u32));
+        let (Some(px), Some(zb)) = (
+            pixels.get_mut(i..n),
+            if DEPTH {
+                depth.get_mut(i..n)
+            } else {
+                Some(&mut [][..])
+            },
+        ) else {
+            return;
+        };
+        match Run::new(&p, &d) {
+            // A run of pixels with one shift, up to the pixel where it
+            // changes.
+            Some(run) => i += run.draw::<S, N, DEPTH>(tri, shader, zi, dz, px, zb),
+            // Beyond the triangle's normal range: this pixel as a knot.
+            None => {
+                let sz = (zi >> DEPTH_FINE_BITS) as u16;
+                if let Some(px) = px.first_mut() {
+                    match zb.first_mut() {
+                        Some(zb) if DEPTH => {
+                            if sz < *zb {
+                                *zb = sz;
+                                *px = shader.shade(&tri.resolve(&p));
+                            }
+                        }
+                        _ => *px = shader.shade(&tri.resolve(&p)),
+                    }
+                }
+                i += 1;
+            }
         }
+    }
+}
+
+/// The perspective planes of a run of pixels along a row, shifted left by
+/// `32 - s` (wrapping), with `s` the knot's shift ([`knot_shift`]) at the
+/// run's first pixel: each one's top half is the plane shifted right by
+/// `s` (its low 32 bits), which is what [`Triangle::resolve`] takes of it,
+/// and they step by the steps shifted alike, exactly. The shift holds
+/// while `Q`'s top half has its top bit at bit 29, which it can tell
+/// exactly because `Q` moves by less than `2^(30 + s)` a pixel: from
+/// `[2^29, 2^30)`, the shifted `Q` cannot leave the `i32` range in one
+/// step.
+struct Run {
+    /// `P_1`, `P_2`, `Q`, shifted.
+    r: [u64; 3],
+    /// Their steps, shifted.
+    a: [u64; 3],
+}
+
+impl Run {
+    /// The run starting where the planes are `p`, stepping by `d`; `None`
+    /// where `Q` is beyond the triangle's range (or moves too fast).
+    #[inline(always)]
+    fn new(p: &Planes, d: &Planes) -> Option<Run> {
+        let s = knot_shift(p[2]);
+        // Q >> s in [2^29, 2^30): the shift is the one Q's top bit gives.
+        if p[2] >> s >> 29 != 1 || d[2].unsigned_abs() >= 1u64 << (s + 30) {
+            return None;
+        }
+        let k = 32 - s; // 1..=32
+        Some(Run {
+            r: p.map(|v| (v as u64) << k),
+            a: d.map(|v| (v as u64) << k),
+        })
+    }
+
+    /// Draws pixels from the first of `pixels` while the run's shift holds
+    /// (the first always); returns how many.
+    #[inline(always)]
+    fn draw<S: Shader<N>, const N: usize, const DEPTH: bool>(
+        mut self,
+        tri: &Triangle<N>,
+        shader: &S,
+        mut z: DepthFine,
+        dz: u32,
+        pixels: &mut [S::Color],
+        depth: &mut [u16],
+    ) -> usize {
+        let top = |r: u64| (r >> 32) as u32;
+        let mut done = 0;
+        if DEPTH {
+            for (px, zb) in pixels.iter_mut().zip(depth.iter_mut()) {
+                let den = top(self.r[2]);
+                if den >> 29 != 1 {
+                    break;
+                }
+                let sz = (z >> DEPTH_FINE_BITS) as u16;
+                if sz < *zb {
+                    *zb = sz;
+                    let l = knot_weights(den, top(self.r[0]) as i32, top(self.r[1]) as i32);
+                    *px = shader.shade(&tri.mix(l));
+                }
+                for k in 0..3 {
+                    self.r[k] = self.r[k].wrapping_add(self.a[k]);
+                }
+                z = z.wrapping_add(dz);
+                done += 1;
+            }
+        } else {
+            for px in pixels.iter_mut() {
+                let den = top(self.r[2]);
+                if den >> 29 != 1 {
+                    break;
+                }
+                let l = knot_weights(den, top(self.r[0]) as i32, top(self.r[1]) as i32);
+                *px = shader.shade(&tri.mix(l));
+                for k in 0..3 {
+                    self.r[k] = self.r[k].wrapping_add(self.a[k]);
+                }
+                done += 1;
+            }
+        }
+        done
     }
 }
 

@@ -364,3 +364,121 @@ fn row_walk_in_32_bits_equals_the_64_bit_reference() {
         "{tested} {chunked} {flat}"
     );
 }
+
+/// Per-pixel perspective steps the shifted planes along runs of pixels
+/// (`span::Run`): every pixel still gets the knot's varyings, those of
+/// `Triangle::resolve` at its own planes, with and without the depth test.
+/// Random triangles up to a 1024 px screen's width, with `1/h` up to 2^20
+/// times apart at the corners (so the knot's shift changes along rows),
+/// slivers under 1/100 px thin (where pixels the snap adds may lie beyond
+/// the triangle's range of `Q`), and random depth buffers. (Measured: about
+/// 2,000 triangles, 4.8 M pixels, 41,000 changes of the shift along a row,
+/// 1,300 pixels where a run cannot start.)
+#[test]
+fn per_pixel_runs_equal_the_knot_at_every_pixel() {
+    use crate::setup::{knot_shift, setup};
+    use crate::span::{raster, rows};
+    use crate::vertex::{Viewport, WinVertex};
+    use core::cell::RefCell;
+    struct Record(RefCell<Vec<[i32; 2]>>);
+    impl Shader<2> for Record {
+        type Color = Rgb888;
+        fn triangle(&self, _: &[Corner; 3]) -> [[i32; 2]; 3] {
+            [[0; 2]; 3]
+        }
+        fn shade(&self, v: &[i32; 2]) -> Rgb888 {
+            self.0.borrow_mut().push(*v);
+            Rgb888::WHITE
+        }
+    }
+    let (w, h) = (1024usize, 64usize);
+    let vp = Viewport::new(w, h);
+    let mut rng = Rng(0x0202_6122_29e7);
+    let (mut checked, mut changes, mut beyond, mut tested) = (0usize, 0usize, 0usize, 0usize);
+    let mut px = vec![Rgb888::BLACK; w * h];
+    let mut zbuf = vec![0u16; w * h];
+    for i in 0..3000 {
+        let size = [1000.0, 200.0, 20.0][i % 3];
+        let (x0, y0) = (rng.f(-50.0, 1074.0), rng.f(-20.0, 84.0));
+        let mut c = [
+            (x0, y0),
+            (x0 + rng.f(-size, size), y0 + rng.f(-size, size) * 0.1),
+            (x0 + rng.f(-size, size), y0 + rng.f(-size, size) * 0.1),
+        ];
+        if i % 2 == 0 {
+            // A sliver: the third corner within 1/100 px of the line of
+            // the other two.
+            let t = rng.f(0.0, 1.0);
+            let (dx, dy) = (c[1].0 - c[0].0, c[1].1 - c[0].1);
+            let len = (dx * dx + dy * dy).sqrt().max(1.0);
+            let off = rng.f(-0.01, 0.01) / len;
+            c[2] = (c[0].0 + dx * t - dy * off, c[0].1 + dy * t + dx * off);
+        }
+        let spread = [20.0f32, 8.0, 2.0][i % 3];
+        let vs = c.map(|(x, y)| {
+            let inv_h = 2.0f32.powf(rng.f(-spread, 0.0));
+            WinVertex {
+                x: (x * 256.0).round() as i32,
+                y: (y * 256.0).round() as i32,
+                fx: (x * 65536.0) as i32,
+                fy: (y * 65536.0) as i32,
+                z: (rng.next() % (65535 << 8)) as i32,
+                persp: inv_h.to_bits(),
+                var: [
+                    (rng.next() >> 34) as i32 - (1 << 29),
+                    (rng.next() >> 34) as i32 - (1 << 29),
+                ],
+            }
+        });
+        let band = (0, h as i32 - 1);
+        let Ok(tri) = setup([&vs[0], &vs[1], &vs[2]], Cull::None, true, &vp, band) else {
+            continue;
+        };
+        for d in zbuf.iter_mut() {
+            *d = (rng.next() >> 48) as u16;
+        }
+        let zs = zbuf.clone();
+        for depth in [false, true] {
+            let rec = Record(RefCell::new(Vec::new()));
+            let mut fb = Framebuffer::new(&mut px, w, h, w).unwrap();
+            if depth {
+                let mut fb = fb.with_depth(&mut zbuf).unwrap();
+                raster::<_, 2, true, Interp>(&mut fb, &tri, &rec, Interp::Perspective);
+            } else {
+                raster::<_, 2, false, Interp>(&mut fb, &tri, &rec, Interp::Perspective);
+            }
+            let mut expect = Vec::new();
+            for (py, xl, xr) in rows(&tri, band.0, band.1) {
+                let mut prev = None;
+                for x in xl..=xr {
+                    let p = tri.planes_at(x, py);
+                    // Depth as the row steps it: from its first pixel.
+                    let z = tri
+                        .z_at(xl, py)
+                        .wrapping_add((tri.dz_dx as u32).wrapping_mul((x - xl) as u32));
+                    let passes = ((z >> 16) as u16) < zs[py as usize * w + x as usize];
+                    if !depth || passes {
+                        expect.push(tri.resolve(&p));
+                    }
+                    if !depth {
+                        // Where a run cannot start: Q beyond its range on
+                        // the triangle, or moving too fast.
+                        let s = knot_shift(p[2]);
+                        let dq = tri.planes_step(1)[2].unsigned_abs();
+                        beyond += usize::from(p[2] >> s >> 29 != 1 || dq >= 1 << (s + 30));
+                        changes += usize::from(prev.is_some_and(|t| t != s));
+                        prev = Some(s);
+                    }
+                }
+            }
+            checked += expect.len();
+            assert_eq!(*rec.0.borrow(), expect, "triangle {i} {c:?}, depth {depth}");
+        }
+        tested += 1;
+    }
+    // What the test claims to cover happened.
+    assert!(
+        tested > 1000 && checked > 1_000_000 && changes > 10_000 && beyond > 100,
+        "{tested} triangles, {checked} px, {changes} shift changes, {beyond} px beyond"
+    );
+}
