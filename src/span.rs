@@ -838,7 +838,7 @@ fn fill<S: Shader<N>, const N: usize, const DEPTH: bool>(
     if S::SPAN_LOOP_OUT_OF_LINE {
         shader.shade_span::<DEPTH>(pixels, depth, s.var, dv, s.z, dz);
     } else {
-        fill_apart::<S, N, DEPTH>(shader, pixels, depth, s, dv, dz);
+        fill_apart::<S, N, DEPTH>(shader, pixels, depth, &s, &dv, dz);
     }
 }
 
@@ -849,9 +849,9 @@ fn fill_apart<S: Shader<N>, const N: usize, const DEPTH: bool>(
     shader: &S,
     pixels: &mut [S::Color],
     depth: &mut [u16],
-    s: Sample<N>,
-    dv: [Step; N],
+    s: &Sample<N>,
+    dv: &[Step; N],
     dz: i32,
 ) {
-    shader.shade_span::<DEPTH>(pixels, depth, s.var, dv, s.z, dz);
+    shader.shade_span::<DEPTH>(pixels, depth, s.var, *dv, s.z, dz);
 }
