@@ -4,7 +4,8 @@
 //! Row bounds come from the edge functions by exact integer floor division,
 //! stepped row to row in 32 bits (no divide per row; [`walk_rows`]). Along
 //! a row the values are exact at the span's endpoints — every pixel
-//! ([`Interp::Perspective`]), or every N-th pixel and the last
+//! ([`Interp::Perspective`], the planes stepped in runs already shifted as
+//! a knot needs them: [`Run`]), or every N-th pixel and the last
 //! ([`Interp::Span8`] ... [`Interp::Span32`], and [`Interp::Affine`] with
 //! equal `1/h`, every 32nd) — and linear in between.
 //! Every value depends only on the pixel and the triangle, never on where a
