@@ -607,6 +607,29 @@ impl<const N: usize> Triangle<N> {
         if N == 0 {
             return self.var0;
         }
+        // Most knots have Q in [2^60, 2^61) (the corners' Q = D' w_k are
+        // there when their 1/h differ by less than D' / 2^36, at most
+        // 2x): Q's high word tells that exactly, and the shift is then the
+        // constant 31.
+        if (p[2] >> 32) as u32 >> 28 == 1 {
+            let den = shr_low32_short(p[2], 31) as u32;
+            let (p1, p2) = (shr_low32_short(p[0], 31), shr_low32_short(p[1], 31));
+            return self.mix(knot_weights(den, p1, p2));
+        }
+        // Q, P_1, P_2 shifted alike so that Q's top bit is bit 29 (see
+        // `resolve_any`).
+        let s = knot_shift(p[2]);
+        let den = (shr_low32_short(p[2], s) as u32 & ((1 << 30) - 1)) | 1 << 29;
+        let (p1, p2) = (shr_low32_short(p[0], s), shr_low32_short(p[1], s));
+        self.mix(knot_weights(den, p1, p2))
+    }
+
+    /// [`resolve`](Self::resolve) with the shift counted whatever `Q` is.
+    #[inline(always)]
+    pub fn resolve_any(&self, p: &Planes) -> [i32; N] {
+        if N == 0 {
+            return self.var0;
+        }
         // Q, P_1, P_2 shifted alike so that Q's top bit is bit 29: Q is
         // in [2^36, 2^61) on the triangle (D' >= 2^36, each w_k >= 1),
         // so the shift is in 7..=31, and |P_1| + |P_2| <= Q there. The

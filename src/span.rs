@@ -637,16 +637,25 @@ fn per_pixel<S: Shader<N>, const N: usize, const DEPTH: bool>(
             Some(run) => i += run.draw::<S, N, DEPTH>(tri, shader, zi, dz, px, zb),
             // Beyond the triangle's normal range: this pixel as a knot.
             None => {
+                // (The knot's shortcut for the shift 31 pays on ARMv6-M
+                // here, and costs on the M4: same values either way.)
+                let knot = |p: &Planes| {
+                    if cfg!(fixel_mul16) {
+                        tri.resolve(p)
+                    } else {
+                        tri.resolve_any(p)
+                    }
+                };
                 let sz = (zi >> DEPTH_FINE_BITS) as u16;
                 if let Some(px) = px.first_mut() {
                     match zb.first_mut() {
                         Some(zb) if DEPTH => {
                             if sz < *zb {
                                 *zb = sz;
-                                *px = shader.shade(&tri.resolve(&p));
+                                *px = shader.shade(&knot(&p));
                             }
                         }
-                        _ => *px = shader.shade(&tri.resolve(&p)),
+                        _ => *px = shader.shade(&knot(&p)),
                     }
                 }
                 i += 1;

@@ -482,3 +482,54 @@ fn per_pixel_runs_equal_the_knot_at_every_pixel() {
         "{tested} triangles, {checked} px, {changes} shift changes, {beyond} px beyond"
     );
 }
+
+/// The knot's shortcut for `Q` in `[2^60, 2^61)` (a constant shift) gives
+/// what the counted shift gives, for any planes: at the range's edges,
+/// beyond them, negative and random.
+#[test]
+fn knot_shortcut_equals_the_counted_shift() {
+    use crate::setup::setup;
+    use crate::vertex::{Viewport, WinVertex};
+    let vp = Viewport::new(64, 64);
+    let v = |x: i32, y: i32, var: [i32; 2], inv_h: f32| WinVertex {
+        x: x << 8,
+        y: y << 8,
+        fx: x << 16,
+        fy: y << 16,
+        z: 0,
+        persp: inv_h.to_bits(),
+        var,
+    };
+    let vs = [
+        v(3, 2, [-1_000_000, 7], 1.0),
+        v(60, 9, [900_000, -300_000], 0.7),
+        v(20, 61, [5, 2_000_000], 0.4),
+    ];
+    let tri = setup([&vs[0], &vs[1], &vs[2]], Cull::None, true, &vp, (0, 63)).unwrap();
+    let mut rng = Rng(0x5eed_2026_1222);
+    let edges = [
+        1i64 << 60,
+        (1 << 60) - 1,
+        (1 << 61) - 1,
+        1 << 61,
+        0,
+        -1,
+        i64::MIN,
+        i64::MAX,
+    ];
+    let (mut shortcut, mut tried) = (0, 0);
+    for i in 0..200_000 {
+        let mut r = || rng.next() as i64;
+        let q = match i % 4 {
+            0 => edges[i / 4 % edges.len()].wrapping_add(r() >> 50),
+            1 => (1 << 60) + (r() & ((1 << 60) - 1)),
+            2 => r() >> (i % 64),
+            _ => r(),
+        };
+        let p = [r() >> (i % 7), r() >> (i % 5), q];
+        shortcut += usize::from((q >> 32) as u32 >> 28 == 1);
+        tried += 1;
+        assert_eq!(tri.resolve(&p), tri.resolve_any(&p), "{p:?}");
+    }
+    assert!(shortcut > 50_000, "{shortcut} of {tried} took the shortcut");
+}
