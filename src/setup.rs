@@ -607,17 +607,43 @@ impl<const N: usize> Triangle<N> {
         if N == 0 {
             return self.var0;
         }
-        // Most knots have Q in [2^60, 2^61) (the corners' Q = D' w_k are
-        // there when their 1/h differ by less than D' / 2^36, at most
-        // 2x): Q's high word tells that exactly, and the shift is then the
-        // constant 31.
+        // Q, P_1, P_2 shifted alike so that Q's top bit is bit 29 (see
+        // `resolve_any`). Most knots have Q in [2^58, 2^61) (sphere_floor's
+        // all: Q = D' w with D' in [2^36, 2^37) and w, the 1/h relative to
+        // the corners' largest, over 1/4): Q's high word tells exactly
+        // which power of two, and the shift is then a constant.
+        let at = |s: u32| {
+            let den = shr_low32_short(p[2], s) as u32;
+            (den, shr_low32_short(p[0], s), shr_low32_short(p[1], s))
+        };
+        let hi = (p[2] >> 32) as u32;
+        let (den, p1, p2) = if hi >> 28 == 1 {
+            at(31)
+        } else if hi >> 27 == 1 {
+            at(30)
+        } else if hi >> 26 == 1 {
+            at(29)
+        } else {
+            let s = knot_shift(p[2]);
+            let den = (shr_low32_short(p[2], s) as u32 & ((1 << 30) - 1)) | 1 << 29;
+            (den, shr_low32_short(p[0], s), shr_low32_short(p[1], s))
+        };
+        self.mix(knot_weights(den, p1, p2))
+    }
+
+    /// [`resolve`](Self::resolve) with only the shortcut for the shift 31
+    /// (where `Q` is in `[2^60, 2^61)`), for the per-pixel loop's pixels
+    /// beyond its runs on ARMv6-M: a smaller knot, the same values.
+    #[inline(always)]
+    pub fn resolve_31(&self, p: &Planes) -> [i32; N] {
+        if N == 0 {
+            return self.var0;
+        }
         if (p[2] >> 32) as u32 >> 28 == 1 {
             let den = shr_low32_short(p[2], 31) as u32;
             let (p1, p2) = (shr_low32_short(p[0], 31), shr_low32_short(p[1], 31));
             return self.mix(knot_weights(den, p1, p2));
         }
-        // Q, P_1, P_2 shifted alike so that Q's top bit is bit 29 (see
-        // `resolve_any`).
         let s = knot_shift(p[2]);
         let den = (shr_low32_short(p[2], s) as u32 & ((1 << 30) - 1)) | 1 << 29;
         let (p1, p2) = (shr_low32_short(p[0], s), shr_low32_short(p[1], s));

@@ -641,7 +641,7 @@ fn per_pixel<S: Shader<N>, const N: usize, const DEPTH: bool>(
                 // here, and costs on the M4: same values either way.)
                 let knot = |p: &Planes| {
                     if cfg!(fixel_mul16) {
-                        tri.resolve(p)
+                        tri.resolve_31(p)
                     } else {
                         tri.resolve_any(p)
                     }

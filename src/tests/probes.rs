@@ -483,9 +483,9 @@ fn per_pixel_runs_equal_the_knot_at_every_pixel() {
     );
 }
 
-/// The knot's shortcut for `Q` in `[2^60, 2^61)` (a constant shift) gives
-/// what the counted shift gives, for any planes: at the range's edges,
-/// beyond them, negative and random.
+/// The knot's shortcuts for `Q` in `[2^58, 2^61)` (a constant shift for
+/// each power of two) give what the counted shift gives, for any planes:
+/// at the ranges' edges, beyond them, negative and random.
 #[test]
 fn knot_shortcut_equals_the_counted_shift() {
     use crate::setup::setup;
@@ -508,7 +508,11 @@ fn knot_shortcut_equals_the_counted_shift() {
     let tri = setup([&vs[0], &vs[1], &vs[2]], Cull::None, true, &vp, (0, 63)).unwrap();
     let mut rng = Rng(0x5eed_2026_1222);
     let edges = [
-        1i64 << 60,
+        1i64 << 58,
+        (1 << 58) - 1,
+        1 << 59,
+        (1 << 59) - 1,
+        1 << 60,
         (1 << 60) - 1,
         (1 << 61) - 1,
         1 << 61,
@@ -522,14 +526,16 @@ fn knot_shortcut_equals_the_counted_shift() {
         let mut r = || rng.next() as i64;
         let q = match i % 4 {
             0 => edges[i / 4 % edges.len()].wrapping_add(r() >> 50),
-            1 => (1 << 60) + (r() & ((1 << 60) - 1)),
+            1 => (1 << (58 + i / 4 % 3)) + (r() & ((1 << (58 + i / 4 % 3)) - 1)),
             2 => r() >> (i % 64),
             _ => r(),
         };
         let p = [r() >> (i % 7), r() >> (i % 5), q];
-        shortcut += usize::from((q >> 32) as u32 >> 28 == 1);
+        shortcut += usize::from(((q >> 32) as u32 >> 26).wrapping_sub(1) < 7);
         tried += 1;
-        assert_eq!(tri.resolve(&p), tri.resolve_any(&p), "{p:?}");
+        let any = tri.resolve_any(&p);
+        assert_eq!(tri.resolve(&p), any, "{p:?}");
+        assert_eq!(tri.resolve_31(&p), any, "{p:?}");
     }
     assert!(shortcut > 50_000, "{shortcut} of {tried} took the shortcut");
 }
