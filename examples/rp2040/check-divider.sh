@@ -11,7 +11,9 @@ set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 elf="${1:-$here/target/thumbv6m-none-eabi/release/fixel-rp2040}"
 bin="$(rustc --print sysroot)/lib/rustlib/$(rustc -vV | sed -n 's/^host: //p')/bin"
-addr() { "$bin/llvm-nm" "$elf" | awk -v s="$1" '$3 == s { print $1; exit }'; }
+# (awk reads all its input: an early exit would stop llvm-nm with SIGPIPE,
+# which pipefail turns into a failure.)
+addr() { "$bin/llvm-nm" "$elf" | awk -v s="$1" '$3 == s && !found { print $1; found = 1 }'; }
 fail=0
 for pair in "__aeabi_uidiv _rphal_unsigned_divmod" "__aeabi_uidivmod _rphal_unsigned_divmod" \
   "__aeabi_idiv _rphal_signed_divmod" "__aeabi_idivmod _rphal_signed_divmod"; do
@@ -30,5 +32,8 @@ calls="$("$bin/llvm-objdump" -d -C --no-show-raw-insn "$elf" | awk '
   END { for (k in n) printf "  %d call(s) from %s\n", n[k], k }' | sort)"
 echo "fixel's 32-bit divisions on the SIO divider:"
 echo "${calls:-  none}"
-echo "$calls" | grep -q "fixel::span::" || { echo "the row walk (fixel::span) does not call the SIO divider"; fail=1; }
+case "$calls" in
+  *"fixel::span::"*) ;;
+  *) echo "the row walk (fixel::span) does not call the SIO divider"; fail=1 ;;
+esac
 exit "$fail"
