@@ -43,14 +43,30 @@ impl Filter for Bilinear {
     }
 }
 
+/// `3f^2 - 2f^3`, rounded: `f^2` in 0.18 times `3 - 2f` in 2.12 fits `u32`.
+const fn hermite(f: FilterWeight) -> FilterWeight {
+    let f2 = (f * f) >> 6; // 0.18
+    (f2 * (3 * ONE - 2 * f) + (1 << 17)) >> 18
+}
+
+/// [`hermite`] of every fraction `0..=ONE` (8 KB, linked only where the
+/// filter is used): one load per weight in the span loops.
+static HERMITE: [u16; ONE as usize + 1] = {
+    let mut t = [0u16; ONE as usize + 1];
+    let mut f = 0;
+    while f <= ONE {
+        t[f as usize] = hermite(f) as u16;
+        f += 1;
+    }
+    t
+};
+
 impl Filter for Hermite {
     const INTERPOLATES: bool = true;
-    /// `3f^2 - 2f^3`, rounded: `f^2` in 0.18 times `3 - 2f` in 2.12 fits `u32`.
+    /// `3f^2 - 2f^3`, rounded, from a table of every fraction.
     #[inline(always)]
     fn weight(f: FilterWeight) -> FilterWeight {
-        let f = f.min(ONE);
-        let f2 = (f * f) >> 6; // 0.18
-        (f2 * (3 * ONE - 2 * f) + (1 << 17)) >> 18
+        FilterWeight::from(HERMITE[f.min(ONE) as usize])
     }
 }
 
@@ -58,4 +74,25 @@ impl Filter for Hermite {
 #[inline(always)]
 pub(crate) fn lerp(a: u32, b: u32, w: FilterWeight) -> u32 {
     a * (ONE - w) + b * w
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The table is the formula, at every fraction (and past 1, clamped).
+    #[test]
+    fn hermite_table_is_the_formula() {
+        for f in 0..=ONE + 16 {
+            assert_eq!(Hermite::weight(f), hermite(f.min(ONE)), "{f}");
+        }
+        assert_eq!(
+            (
+                Hermite::weight(0),
+                Hermite::weight(ONE / 2),
+                Hermite::weight(ONE)
+            ),
+            (0, 2048, 4096)
+        );
+    }
 }
