@@ -563,6 +563,19 @@ pub fn knot_shift(q: i64) -> u32 {
     34u32.wrapping_sub(clz64(q as u64)) & 31
 }
 
+/// `Q`, `P_1`, `P_2` at a knot shifted alike ([`knot_shift`]) so that
+/// `Q`'s top bit is bit 29, as [`knot_weights`] takes them: `Q` is in
+/// `[2^36, 2^61)` on the triangle (`D' >= 2^36`, each `w_k >= 1`), so the
+/// shift is in 7..=31, and `|P_1| + |P_2| <= Q` there. The den's bits 29
+/// and 30 are forced (a no-op on the triangle; beyond, where a clamped
+/// value is drawn, they keep every range below).
+#[inline(always)]
+pub fn shifted(p: &Planes) -> (u32, i32, i32) {
+    let s = knot_shift(p[2]);
+    let den = (shr_low32_short(p[2], s) as u32 & ((1 << 30) - 1)) | 1 << 29;
+    (den, shr_low32_short(p[0], s), shr_low32_short(p[1], s))
+}
+
 /// The weights `P_1 / Q`, `P_2 / Q` in 2.30 from `Q`, `P_1`, `P_2` shifted
 /// alike ([`knot_shift`]): `den` the shifted `Q` with its bit 29 set and
 /// bit 30 clear, `p1`, `p2` the low 32 bits of the shifted `P_k`. One
@@ -607,8 +620,8 @@ impl<const N: usize> Triangle<N> {
         if N == 0 {
             return self.var0;
         }
-        // Q, P_1, P_2 shifted alike so that Q's top bit is bit 29 (see
-        // `resolve_any`). Most knots have Q in [2^58, 2^61) (sphere_floor's
+        // Q, P_1, P_2 shifted alike so that Q's top bit is bit 29
+        // ([`shifted`]). Most knots have Q in [2^58, 2^61) (sphere_floor's
         // all: Q = D' w with D' in [2^36, 2^37) and w, the 1/h relative to
         // the corners' largest, over 1/4): Q's high word tells exactly
         // which power of two, and the shift is then a constant.
@@ -624,9 +637,7 @@ impl<const N: usize> Triangle<N> {
         } else if hi >> 26 == 1 {
             at(29)
         } else {
-            let s = knot_shift(p[2]);
-            let den = (shr_low32_short(p[2], s) as u32 & ((1 << 30) - 1)) | 1 << 29;
-            (den, shr_low32_short(p[0], s), shr_low32_short(p[1], s))
+            shifted(p)
         };
         self.mix(knot_weights(den, p1, p2))
     }
@@ -644,6 +655,9 @@ impl<const N: usize> Triangle<N> {
             let (p1, p2) = (shr_low32_short(p[0], 31), shr_low32_short(p[1], 31));
             return self.mix(knot_weights(den, p1, p2));
         }
+        // ([`shifted`] written out: through the function, the per-pixel
+        // loop around this knot spilled more on ARMv6-M, 527 -> 535
+        // insns/px.)
         let s = knot_shift(p[2]);
         let den = (shr_low32_short(p[2], s) as u32 & ((1 << 30) - 1)) | 1 << 29;
         let (p1, p2) = (shr_low32_short(p[0], s), shr_low32_short(p[1], s));
@@ -656,15 +670,7 @@ impl<const N: usize> Triangle<N> {
         if N == 0 {
             return self.var0;
         }
-        // Q, P_1, P_2 shifted alike so that Q's top bit is bit 29: Q is
-        // in [2^36, 2^61) on the triangle (D' >= 2^36, each w_k >= 1),
-        // so the shift is in 7..=31, and |P_1| + |P_2| <= Q there. The
-        // den's bits 29 and 30 are forced (a no-op on the triangle;
-        // beyond, where a clamped value is drawn, they keep every
-        // range below).
-        let s = knot_shift(p[2]);
-        let den = (shr_low32_short(p[2], s) as u32 & ((1 << 30) - 1)) | 1 << 29;
-        let (p1, p2) = (shr_low32_short(p[0], s), shr_low32_short(p[1], s));
+        let (den, p1, p2) = shifted(p);
         self.mix(knot_weights(den, p1, p2))
     }
 
