@@ -122,7 +122,8 @@ impl FloorDda {
         }
     }
 
-    #[inline(always)]
+    /// The quotient at the next row (the 64-bit walk, [`rows`]: tests).
+    #[cfg(test)]
     fn advance(&mut self) {
         self.q += self.step_q;
         self.r += self.step_r;
@@ -156,8 +157,15 @@ enum Bound {
     Left(FloorDda),
     /// Covered pixels satisfy `px <= q`.
     Right(FloorDda),
-    /// A horizontal edge: the row is covered iff `value >= 0`; value steps by `step`.
-    Row { value: i64, step: i64 },
+    /// A horizontal edge: the row is covered iff `value >= 0`; value steps
+    /// by `step`. (Read by the 64-bit walk, [`rows`], alone: the raster
+    /// takes horizontal edges as a range of rows, [`row_range`].)
+    Row {
+        #[cfg_attr(not(test), allow(dead_code))]
+        value: i64,
+        #[cfg_attr(not(test), allow(dead_code))]
+        step: i64,
+    },
 }
 
 impl Bound {
@@ -182,7 +190,8 @@ impl Bound {
         }
     }
 
-    #[inline(always)]
+    /// The bound at the next row ([`rows`]).
+    #[cfg(test)]
     fn advance(&mut self) {
         match self {
             Bound::Left(d) | Bound::Right(d) => d.advance(),
@@ -190,8 +199,8 @@ impl Bound {
         }
     }
 
-    /// Narrows `[lo, hi]` to what this edge allows.
-    #[inline(always)]
+    /// Narrows `[lo, hi]` to what this edge allows ([`rows`]).
+    #[cfg(test)]
     fn narrow(&self, lo: &mut i64, hi: &mut i64) {
         match self {
             Bound::Left(d) => *lo = (*lo).max(d.q),
@@ -209,7 +218,8 @@ impl Bound {
 /// `y_last` (inclusive), as `(py, x_first, x_last)`, in order: the row
 /// walk in 64 bits, the reference the raster's 32-bit walk (`walk_rows`)
 /// is tested against.
-pub fn rows<const N: usize>(
+#[cfg(test)]
+pub(crate) fn rows<const N: usize>(
     tri: &Triangle<N>,
     y_first: i32,
     y_last: i32,
