@@ -11,9 +11,7 @@
 //! Every value depends only on the pixel and the triangle, never on where a
 //! band starts, so bands put together equal the full frame bit for bit.
 
-use crate::formats::{
-    DEPTH_FINE_BITS, DepthFine, Step, mul_iu, mul_wrapping_short, step_from_fixed,
-};
+use crate::formats::{DEPTH_FINE_BITS, DepthFine, Step, mul_iu, mul_wrapping_short};
 use crate::mode::Interpolation;
 use crate::setup::{
     BaryFn, Edge, Planes, Sample, Triangle, knot_shift, knot_weights, planes_add, z_of,
@@ -408,7 +406,9 @@ fn walk_rows<const N: usize>(
     let mut start = ya;
     loop {
         let end = yb.min(start.saturating_add(rows_per_chunk - 1));
-        for py in start..=end {
+        // (A plain loop: `start..=end` keeps an extra exhausted flag.)
+        let mut py = start;
+        while py <= end {
             let mut lo = c0.max(d[0].q);
             let mut hi = c1.min(d[1].q);
             if cb.third_left {
@@ -420,6 +420,7 @@ fn walk_rows<const N: usize>(
                 d.advance();
             }
             row(py, lo, hi);
+            py += 1;
         }
         if end >= yb {
             break;
@@ -561,8 +562,10 @@ fn step(a: i32, b: i32, shift: u32, n: usize) -> Step {
         // d / 2^shift in 32.32 (shift in 1..32), from 32-bit halves: the
         // whole part `d >> shift`, the fraction the bits shifted out.
         0 => (i64::from(d >> (shift & 31)) << 32) | i64::from((d as u32) << ((32 - shift) & 31)),
-        1 => i64::from(d) << 32,                                  // d
-        _ => step_from_fixed(mul_iu(d, RECIP_SMALL[n % 32]), 32), // d / n in 32.32
+        1 => i64::from(d) << 32, // d
+        // d / n in 32.32: |d| <= 2^31 and the reciprocal under 2^31, so the
+        // product is under 2^62 and is the step itself (no saturation).
+        _ => mul_iu(d, RECIP_SMALL[n % 32]),
     }
 }
 

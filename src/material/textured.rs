@@ -216,6 +216,19 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
                 };
                 return nearest_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
             });
+        } else if cfg!(not(fixel_small)) {
+            square_tables!(table, lw, lh, C, |table, L| {
+                // u and v shifted left by 16 - L (exact modulo 2^32, as they
+                // step): a texel's column and row are their top L bits, two
+                // shifts each and no mask (which would take a register).
+                let k = 16 - L;
+                let texel = move |u: u32, v: u32| {
+                    let i = (v >> (32 - L)) << L | (u >> (32 - L));
+                    table.get(i as usize).copied().unwrap_or(t.fallback)
+                };
+                let (uv, duv) = ((u << k, v << k), (du << k, dv << k));
+                return nearest_loop::<C, DEPTH>(pixels, depth, uv, duv, z, dz, texel);
+            });
         }
         let mw = (1u32 << lw) - 1;
         if lw + lh <= 16 {
