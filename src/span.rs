@@ -511,15 +511,12 @@ fn draw_row<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpolation>(
     col0: &[i64; 4],
 ) -> u32 {
     let y0 = fb.y0() as i32;
-    let Some((row, depth)) = fb.row_mut((py - y0) as usize) else {
-        return 0;
-    };
     let (a, b) = (xl as usize, xr as usize + 1);
-    let Some(pixels) = row.get_mut(a..b) else {
+    let Some((pixels, depth)) = fb.span_mut((py - y0) as usize, a, b) else {
         return 0;
     };
     let depth: &mut [u16] = match depth {
-        Some(d) if DEPTH => d.get_mut(a..b).unwrap_or_default(),
+        Some(d) if DEPTH => d,
         _ => &mut [],
     };
     // (Rows and columns are within the screen, under MAX_SCREEN <= 2^16.)

@@ -216,16 +216,27 @@ impl<'a, C: PixelColor> Framebuffer<'a, C> {
             .copied()
     }
 
-    /// Band row `y` (0-based in the band) as pixel and optional depth slices of `width` each.
+    /// Columns `a..b` of band row `y` (0-based in the band) as pixel and
+    /// depth slices (the depth slice empty without a depth buffer), or
+    /// `None` unless `a <= b <= width` and the row is in the band. (The
+    /// products cannot overflow: the buffers' sizes were checked.)
     #[inline]
-    pub(crate) fn row_mut(&mut self, y: usize) -> Option<(&mut [C], Option<&mut [u16]>)> {
+    pub(crate) fn span_mut(
+        &mut self,
+        y: usize,
+        a: usize,
+        b: usize,
+    ) -> Option<(&mut [C], Option<&mut [u16]>)> {
+        if b > self.width {
+            return None;
+        }
         let start = y * self.stride;
-        let row = self.pixels.get_mut(start..start + self.width)?;
+        let pixels = self.pixels.get_mut(start + a..start + b)?;
         let depth = match self.depth.as_deref_mut() {
-            Some(d) => Some(d.get_mut(y * self.width..(y + 1) * self.width)?),
+            Some(d) => Some(d.get_mut(y * self.width + a..y * self.width + b)?),
             None => None,
         };
-        Some((row, depth))
+        Some((pixels, depth))
     }
 
     /// Sends the band to `display` at its place on the screen, with one
