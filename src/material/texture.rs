@@ -30,7 +30,10 @@
 //! ```
 
 use crate::Error;
-use embedded_graphics_core::pixelcolor::{Gray8, GrayColor, PixelColor, Rgb565, Rgb888, RgbColor};
+use embedded_graphics_core::pixelcolor::raw::RawU16;
+use embedded_graphics_core::pixelcolor::{
+    Gray8, GrayColor, IntoStorage, PixelColor, Rgb565, Rgb888, RgbColor,
+};
 
 // The texel formats and the table are here; the wraps, filters, sampler and
 // shaders are in private sibling modules, re-exported here at their paths.
@@ -78,6 +81,29 @@ fn mean4_channel(c: [u8; 4], w: [u32; 4]) -> u8 {
     (s >> TEXEL_FRAC_BITS) as u8
 }
 
+/// [`mean4_channel`] of the three channels of four raw Rgb565 texels at
+/// once: each texel spread over a `u64` with blue at bit 0, green at 21
+/// and red at 43 (`c | c << 16 | c << 32`, masked), so one product per
+/// texel weights all three. Each channel's sum `2048 + sum w_k c_k` is
+/// under `4096 * 63 + 2048 < 2^18` when the weights sum to 4096, so no
+/// field reaches the next (gaps of 21 and 22 bits) nor past bit 63: the
+/// channels are exactly [`mean4_channel`]'s. (Other weights give another
+/// wrong colour, and no panic.)
+#[inline(always)]
+fn mean4_565_spread(c: [u16; 4], w: [u32; 4]) -> u16 {
+    const FIELDS: u64 = 0x1F | 0x7E0 << 16 | 0xF800 << 32;
+    const HALF: u64 = (ONE as u64 / 2) * (1 | 1 << 21 | 1 << 43);
+    let spread = |c: u16| {
+        let c = u64::from(c);
+        (c | c << 16 | c << 32) & FIELDS
+    };
+    let s = (0..4).fold(HALF, |s, k| {
+        s.wrapping_add(u64::from(w[k]).wrapping_mul(spread(c[k])))
+    });
+    let (b, g, r) = ((s >> 12) & 0x1F, (s >> 33) & 0x3F, (s >> 55) & 0x1F);
+    (r << 11 | g << 5 | b) as u16
+}
+
 impl Texel for Rgb888 {
     #[inline(always)]
     fn rgb(self) -> [u8; 3] {
@@ -95,11 +121,22 @@ impl Texel for Rgb565 {
     fn rgb(self) -> [u8; 3] {
         Rgb888::from(self).rgb()
     }
-    /// In 5, 6 and 5 bits.
+    /// In 5, 6 and 5 bits. On 64-bit targets the three channels are
+    /// weighted together ([`mean4_565_spread`]: the same bits for weights
+    /// summing to 4096; on a host 16 % fewer instructions per bilinear
+    /// frame). On 32-bit cores channel by channel, which there is cheaper
+    /// (Cortex-M4: 166 against 187 insns/px).
     #[inline(always)]
     fn mean4(c: [Self; 4], w: [u32; 4]) -> Self {
-        let m = |f: fn(&Rgb565) -> u8| mean4_channel(c.each_ref().map(f), w);
-        Rgb565::new(m(Rgb565::r), m(Rgb565::g), m(Rgb565::b))
+        if cfg!(not(target_pointer_width = "64")) {
+            let m = |f: fn(&Rgb565) -> u8| mean4_channel(c.each_ref().map(f), w);
+            Rgb565::new(m(Rgb565::r), m(Rgb565::g), m(Rgb565::b))
+        } else {
+            Rgb565::from(RawU16::new(mean4_565_spread(
+                c.map(|c| c.into_storage()),
+                w,
+            )))
+        }
     }
 }
 

@@ -419,3 +419,41 @@ fn no_panic_on_wild_input() {
         }
     }
 }
+
+/// The spread Rgb565 mean is the per-channel one, for the filters'
+/// weights (every far-column and far-row weight pair on a grid, and
+/// random ones) and for random weights summing to 4096 (fails if a field
+/// reaches the next, or a channel is read from the wrong bits).
+#[test]
+fn rgb565_spread_mean_is_the_channels_mean() {
+    use crate::material::sampler::bilinear_weights;
+    let channels = |c: [u16; 4], w: [u32; 4]| {
+        let c = c.map(|c| Rgb565::from(RawU16::new(c)));
+        let m = |f: fn(&Rgb565) -> u8| mean4_channel(c.each_ref().map(f), w);
+        Rgb565::new(m(Rgb565::r), m(Rgb565::g), m(Rgb565::b)).into_storage()
+    };
+    let mut r = Rng(0x05ee_d565);
+    let mut checked = 0u32;
+    let mut check = |w: [u32; 4], r: &mut Rng| {
+        // The extreme texels and random ones.
+        for c in [[0xFFFF; 4], [0; 4], [0xFFFF, 0, 0xFFFF, 0]]
+            .into_iter()
+            .chain((0..4).map(|_| [0; 4].map(|_| r.next() as u16)))
+        {
+            assert_eq!(mean4_565_spread(c, w), channels(c, w), "{c:x?} {w:?}");
+            checked += 1;
+        }
+    };
+    for fw in (0..=ONE).step_by(17).chain([ONE - 1, ONE]) {
+        for gw in (0..=ONE).step_by(31).chain([ONE - 1, ONE]) {
+            check(bilinear_weights(fw, gw), &mut r);
+        }
+    }
+    for _ in 0..20_000 {
+        let (a, b) = (r.next() as u32 % (ONE + 1), r.next() as u32 % (ONE + 1));
+        let (lo, hi) = (a.min(b), a.max(b));
+        let c = r.next() as u32 % (ONE - hi + 1);
+        check([lo, hi - lo, c, ONE - hi - c], &mut r);
+    }
+    assert!(checked > 150_000, "{checked}");
+}
