@@ -84,7 +84,7 @@ pub use internal::{fmath, formats, mode};
 pub use mesh::{Corner, Mesh, MeshTriangle};
 pub use render::{DrawOptions, Stats, draw, draw_cached};
 pub use setup::Cull;
-pub use shader::{Flat, Shader, VertexColor};
+pub use shader::{Flat, ShadeBody, Shader, VertexColor};
 pub use span::Interp;
 pub use target::{DEPTH_FAR, Framebuffer, MAX_SCREEN};
 pub use vertex::VertexCache;

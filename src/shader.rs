@@ -70,12 +70,61 @@ pub trait Shader<const N: usize> {
         shade_span_each::<Self, N, DEPTH>(self, pixels, depth, var, step, z, dz);
     }
 
+    /// Runs `body` with a function that gives exactly [`Shader::shade`]'s
+    /// colour, chosen once for a whole row of pixels (the per-pixel
+    /// perspective loop runs inside `body`). The provided method passes
+    /// `shade` itself; a material may pass one specialised to its data
+    /// (the nearest-texel shader: the common square power-of-two tables
+    /// with their masks as constants), provided it returns the same
+    /// colour for every varying, on every target.
+    ///
+    /// ```
+    /// use fixel::pixelcolor::{Rgb565, RgbColor};
+    /// use fixel::{Flat, Shader, ShadeBody};
+    /// /// Shades two pixels with whatever function it is given.
+    /// struct Two;
+    /// impl ShadeBody<0, Rgb565> for Two {
+    ///     type Out = [Rgb565; 2];
+    ///     fn call(self, shade: impl Fn(&[i32; 0]) -> Rgb565) -> [Rgb565; 2] {
+    ///         [shade(&[]), shade(&[])]
+    ///     }
+    /// }
+    /// assert_eq!(Flat(Rgb565::RED).with_shade(Two), [Rgb565::RED; 2]);
+    /// ```
+    #[inline(always)]
+    fn with_shade<B: ShadeBody<N, Self::Color>>(&self, body: B) -> B::Out {
+        body.call(move |v: &[i32; N]| self.shade(v))
+    }
+
     /// Whether [`Shader::shade_span`] only picks a loop that is out of line
     /// already: the span stage then calls it in place instead of through
     /// a call of its own (one call per span, not two). A code-layout hint
     /// with no effect on the pixels; `false` suits a loop written inline.
     #[doc(hidden)]
     const SPAN_LOOP_OUT_OF_LINE: bool = false;
+}
+
+/// Code that shades pixels with a function it is given
+/// ([`Shader::with_shade`]): the rasterizer's per-pixel loop, written once
+/// and compiled for each function a material passes.
+///
+/// ```
+/// use fixel::ShadeBody;
+/// /// The colour at varying 7.
+/// struct At7;
+/// impl ShadeBody<1, u8> for At7 {
+///     type Out = u8;
+///     fn call(self, shade: impl Fn(&[i32; 1]) -> u8) -> u8 {
+///         shade(&[7])
+///     }
+/// }
+/// assert_eq!(At7.call(|v: &[i32; 1]| v[0] as u8 * 2), 14);
+/// ```
+pub trait ShadeBody<const N: usize, C> {
+    /// What the body returns.
+    type Out;
+    /// Runs the body with `shade`.
+    fn call(self, shade: impl Fn(&[i32; N]) -> C) -> Self::Out;
 }
 
 /// The provided loop of [`Shader::shade_span`]: [`Shader::shade`] per pixel.

@@ -14,9 +14,9 @@
 use crate::formats::{DEPTH_FINE_BITS, DepthFine, Step, mul_iu, mul_wrapping_short};
 use crate::mode::Interpolation;
 use crate::setup::{
-    BaryFn, Edge, Planes, Sample, Triangle, knot_shift, knot_weights, planes_add, z_of,
+    BaryFn, Edge, Planes, Sample, Triangle, knot_shift, knot_weights, planes_add, shifted, z_of,
 };
-use crate::{Framebuffer, Shader};
+use crate::{Framebuffer, ShadeBody, Shader};
 
 /// How attributes are interpolated along a row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -619,57 +619,69 @@ fn per_pixel<S: Shader<N>, const N: usize, const DEPTH: bool>(
     pixels: &mut [S::Color],
     depth: &mut [u16],
 ) {
-    let d = tri.planes_step(1);
-    let dz = tri.dz_dx as u32;
-    let n = if DEPTH {
-        pixels.len().min(depth.len())
-    } else {
-        pixels.len()
-    };
-    let mut i = 0;
-    while i < n {
-        // (Pixel offsets are under MAX_SCREEN <= 2^16.)
-        let p = planes_add(*start, tri.planes_step(i as u16));
-        let zi = z.wrapping_add(dz.wrapping_mul(i as u32));
-        let (Some(px), Some(zb)) = (
-            pixels.get_mut(i..n),
-            if DEPTH {
-                depth.get_mut(i..n)
-            } else {
-                Some(&mut [][..])
-            },
-        ) else {
-            return;
+    // The loop with the shader's colour function chosen once for the row
+    // (a material may pass one specialised to its table).
+    shader.with_shade(PerPixel::<'_, '_, S::Color, N, DEPTH> {
+        tri,
+        start,
+        z,
+        pixels,
+        depth,
+    });
+}
+
+/// [`per_pixel`]'s loop, as the [`ShadeBody`] its shader runs.
+struct PerPixel<'t, 'p, C, const N: usize, const DEPTH: bool> {
+    tri: &'t Triangle<N>,
+    start: &'t Planes,
+    z: DepthFine,
+    pixels: &'p mut [C],
+    depth: &'p mut [u16],
+}
+
+impl<C, const N: usize, const DEPTH: bool> ShadeBody<N, C> for PerPixel<'_, '_, C, N, DEPTH> {
+    type Out = ();
+    #[inline(always)]
+    fn call(self, shade: impl Fn(&[i32; N]) -> C) {
+        let PerPixel {
+            tri,
+            start,
+            z,
+            pixels,
+            depth,
+        } = self;
+        let d = tri.planes_step(1);
+        let dz = tri.dz_dx as u32;
+        let n = if DEPTH {
+            pixels.len().min(depth.len())
+        } else {
+            pixels.len()
         };
-        match Run::new(&p, &d) {
+        let mut i = 0;
+        while i < n {
+            // (Pixel offsets are under MAX_SCREEN <= 2^16.)
+            let p = planes_add(*start, tri.planes_step(i as u16));
+            let zi = z.wrapping_add(dz.wrapping_mul(i as u32));
             // A run of pixels with one shift, up to the pixel where it
-            // changes.
-            Some(run) => i += run.draw::<S, N, DEPTH>(tri, shader, zi, dz, px, zb),
-            // Beyond the triangle's normal range: this pixel as a knot.
-            None => {
-                // (The knot's shortcut for the shift 31 pays on ARMv6-M
-                // here, and costs on the M4: same values either way.)
-                let knot = |p: &Planes| {
-                    if cfg!(fixel_mul16) {
-                        tri.resolve_31(p)
-                    } else {
-                        tri.resolve_any(p)
-                    }
-                };
-                let sz = (zi >> DEPTH_FINE_BITS) as u16;
-                if let Some(px) = px.first_mut() {
-                    match zb.first_mut() {
-                        Some(zb) if DEPTH => {
-                            if sz < *zb {
-                                *zb = sz;
-                                *px = shader.shade(&knot(&p));
-                            }
-                        }
-                        _ => *px = shader.shade(&knot(&p)),
-                    }
-                }
-                i += 1;
-            }
+            // changes; beyond the triangle's normal range, this pixel alone
+            // as a knot. (One `draw` in the loop: the shade function is
+            // inlined at its one call.)
+            let (run, end) = match Run::new(&p, &d) {
+                Some(run) => (run, n),
+                None => (Run::knot(&p), i + 1),
+            };
+            let (Some(px), Some(zb)) = (
+                pixels.get_mut(i..end),
+                if DEPTH {
+                    depth.get_mut(i..end)
+                } else {
+                    Some(&mut [][..])
+                },
+            ) else {
+                return;
+            };
+            // (At least the first pixel: a knot's run passes its check.)
+            i += run.draw::<C, N, DEPTH>(tri, &shade, zi, dz, px, zb).max(1);
         }
     }
 }
@@ -707,16 +719,30 @@ impl Run {
         })
     }
 
+    /// One pixel where the planes are `p`, whatever `Q` is: `Q`, `P_1`,
+    /// `P_2` shifted as a knot shifts them ([`shifted`]), as a run with no
+    /// step. Its check holds (the den's bit 29 is set, bit 30 clear), and
+    /// its pixel is the knot's ([`Triangle::resolve_any`]).
+    #[inline(always)]
+    fn knot(p: &Planes) -> Run {
+        let (den, p1, p2) = shifted(p);
+        let up = |v: u32| u64::from(v) << 32;
+        Run {
+            r: [up(p1 as u32), up(p2 as u32), up(den)],
+            a: [0; 3],
+        }
+    }
+
     /// Draws pixels from the first of `pixels` while the run's shift holds
     /// (the first always); returns how many.
     #[inline(always)]
-    fn draw<S: Shader<N>, const N: usize, const DEPTH: bool>(
+    fn draw<C, const N: usize, const DEPTH: bool>(
         mut self,
         tri: &Triangle<N>,
-        shader: &S,
+        shade: &impl Fn(&[i32; N]) -> C,
         mut z: DepthFine,
         dz: u32,
-        pixels: &mut [S::Color],
+        pixels: &mut [C],
         depth: &mut [u16],
     ) -> usize {
         let top = |r: u64| (r >> 32) as u32;
@@ -731,7 +757,7 @@ impl Run {
                 if sz < *zb {
                     *zb = sz;
                     let l = knot_weights(den, top(self.r[0]) as i32, top(self.r[1]) as i32);
-                    *px = shader.shade(&tri.mix(l));
+                    *px = shade(&tri.mix(l));
                 }
                 for k in 0..3 {
                     self.r[k] = self.r[k].wrapping_add(self.a[k]);
@@ -746,7 +772,7 @@ impl Run {
                     break;
                 }
                 let l = knot_weights(den, top(self.r[0]) as i32, top(self.r[1]) as i32);
-                *px = shader.shade(&tri.mix(l));
+                *px = shade(&tri.mix(l));
                 for k in 0..3 {
                     self.r[k] = self.r[k].wrapping_add(self.a[k]);
                 }

@@ -122,7 +122,7 @@ impl Texel for Rgb565 {
         Rgb888::from(self).rgb()
     }
     /// In 5, 6 and 5 bits. On 64-bit targets the three channels are
-    /// weighted together ([`mean4_565_spread`]: the same bits for weights
+    /// weighted together (in one `u64` per texel: the same bits for weights
     /// summing to 4096; on a host 16 % fewer instructions per bilinear
     /// frame). On 32-bit cores channel by channel, which there is cheaper
     /// (Cortex-M4: 166 against 187 insns/px).

@@ -457,3 +457,57 @@ fn rgb565_spread_mean_is_the_channels_mean() {
     }
     assert!(checked > 150_000, "{checked}");
 }
+
+/// What a shader's [`Shader::with_shade`] function gives at `vs`.
+struct ShadeAll<'v>(&'v [[i32; 2]]);
+impl<C> crate::ShadeBody<2, C> for ShadeAll<'_> {
+    type Out = Vec<C>;
+    fn call(self, shade: impl Fn(&[i32; 2]) -> C) -> Vec<C> {
+        self.0.iter().map(shade).collect()
+    }
+}
+
+/// The nearest and filtered shaders' specialised shade functions (the
+/// square power-of-two tables) give `shade`'s colour, at random varyings
+/// (any sign, any size) and at each tile's edges, for every table size
+/// they specialise and for tables they do not (fails if a mask, a row
+/// stride or a neighbour is off).
+#[test]
+fn with_shade_is_shade() {
+    use crate::material::{Filtered, Hermite, Unfiltered};
+    let mut r = Rng(0x5a5e_0001);
+    let mut vs: Vec<[i32; 2]> = (0..4000)
+        .map(|_| [r.next() as i32, r.next() as i32])
+        .collect();
+    vs.extend((0..4000).map(|_| [0; 2].map(|_| (r.next() as i32) >> 8)));
+    for k in [-1i32, 0, 1, 255, 256, 4095, 4096] {
+        for b in [0i32, 1 << 17, 1 << 19, -(1 << 19)] {
+            vs.extend([[b + k, b - k], [b - k, k], [k << 12, b + (k << 12)]]);
+        }
+    }
+    for (w, h) in [
+        (32, 32),
+        (64, 64),
+        (128, 128),
+        (256, 256),
+        (64, 32),
+        (16, 16),
+        (24, 24),
+    ] {
+        let texels: Vec<Rgb565> = (0..w * h)
+            .map(|_| Rgb565::from(RawU16::new(r.next() as u16)))
+            .collect();
+        let t = Texture::new(&texels, w, h).unwrap();
+        let check = |name: &str, got: Vec<Rgb565>, one: &dyn Fn(&[i32; 2]) -> Rgb565| {
+            for (v, g) in vs.iter().zip(got) {
+                assert_eq!(g, one(v), "{name} {w}x{h} at {v:?}");
+            }
+        };
+        let u = Unfiltered::new(t.into());
+        check("nearest", u.with_shade(ShadeAll(&vs)), &|v| u.shade(v));
+        let b = Filtered::<_, Bilinear>::new(t.into());
+        check("bilinear", b.with_shade(ShadeAll(&vs)), &|v| b.shade(v));
+        let hm = Filtered::<_, Hermite>::new(t.into());
+        check("hermite", hm.with_shade(ShadeAll(&vs)), &|v| hm.shade(v));
+    }
+}

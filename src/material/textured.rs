@@ -9,7 +9,7 @@ use super::filter::{Bilinear, Filter, Hermite, Nearest};
 use super::sampler::{Pow2, Sampler, bilinear_weights};
 use super::texture::{FILTERED_FRAC_BITS, TEXEL_FRAC_BITS, Texel, TexelCoord, rgb888};
 use crate::formats::{DEPTH_FINE_BITS, DepthFine, MODULATION_FRAC_BITS, Step};
-use crate::{Corner, Shader};
+use crate::{Corner, ShadeBody, Shader};
 
 /// Runs `body` with `table` as an array of `2^(2 L)` texels and `L` a
 /// constant, when the table is square with `L` (log2 of its side) one of
@@ -178,6 +178,26 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
             .nearest(TexelCoord::from_bits(v[0]), TexelCoord::from_bits(v[1]))
     }
 
+    /// The common square power-of-two repeats with their masks as
+    /// constants (the same texel as [`shade`](Self::shade): the table is
+    /// the texture's first `2^(2 L)` texels).
+    #[inline(always)]
+    fn with_shade<B: ShadeBody<2, C>>(&self, body: B) -> B::Out {
+        if let (false, Some(Pow2 { table, lw, lh })) = (cfg!(fixel_small), self.sampler.pow2_repeat)
+        {
+            let fallback = self.sampler.texture.fallback;
+            square_tables!(table, lw, lh, C, |table, L| {
+                const M: u32 = (1 << L) - 1;
+                return body.call(move |v: &[i32; 2]| {
+                    let (s, t) = (v[0] >> TEXEL_FRAC_BITS, v[1] >> TEXEL_FRAC_BITS);
+                    let i = (t as u32 & M) << L | (s as u32 & M);
+                    table.get(i as usize).copied().unwrap_or(fallback)
+                });
+            });
+        }
+        body.call(move |v: &[i32; 2]| self.shade(v))
+    }
+
     /// Power-of-two tables with repeat: the texel address steps in 16.16
     /// texels, wrapping (exact modulo 2^16 texels, a multiple of the
     /// period), masked per pixel; the step keeps 16 of the 32.32 step's
@@ -327,6 +347,32 @@ impl<C: Texel, F: Filter> Shader<2> for Filtered<'_, C, F> {
     fn shade(&self, v: &[i32; 2]) -> C {
         let [s, t] = v.map(TexelCoord::from_bits);
         self.sampler.filter_native::<F>(s, t)
+    }
+
+    /// The common square power-of-two repeats with their masks as
+    /// constants: the same four texels and weights as
+    /// [`shade`](Self::shade) (the table is the texture's first `2^(2 L)`
+    /// texels).
+    #[inline(always)]
+    fn with_shade<B: ShadeBody<2, C>>(&self, body: B) -> B::Out {
+        if let (false, Some(Pow2 { table, lw, lh })) = (cfg!(fixel_small), self.sampler.pow2_repeat)
+        {
+            let fallback = self.sampler.texture.fallback;
+            square_tables!(table, lw, lh, C, |table, L| {
+                const M: u32 = (1 << L) - 1;
+                return body.call(move |v: &[i32; 2]| {
+                    let (s, t) = (v[0] as u32, v[1] as u32);
+                    let (i, j) = (s >> TEXEL_FRAC_BITS, t >> TEXEL_FRAC_BITS);
+                    let (x0, x1) = (i & M, i.wrapping_add(1) & M);
+                    let (y0, y1) = ((j & M) << L, (j.wrapping_add(1) & M) << L);
+                    let at = |i: u32| table.get(i as usize).copied().unwrap_or(fallback);
+                    let c = [at(y0 | x0), at(y0 | x1), at(y1 | x0), at(y1 | x1)];
+                    let frac = |x: u32| F::weight(x & ((1 << TEXEL_FRAC_BITS) - 1));
+                    C::mean4(c, bilinear_weights(frac(s), frac(t)))
+                });
+            });
+        }
+        body.call(move |v: &[i32; 2]| self.shade(v))
     }
 
     /// Power-of-two tables with repeat: as [`Unfiltered`]'s loop, the
