@@ -157,6 +157,31 @@ pub fn floor_f64(x: f64) -> f64 {
     if t > x { t - 1.0 } else { t }
 }
 
+/// `m << e` for `m < 2^24` and `e < 39` (so under 2^62): on ARMv6-M from
+/// 32-bit halves, where a 64-bit shift by a variable amount is a library
+/// call.
+#[inline(always)]
+fn shl_small(m: u32, e: u32) -> i64 {
+    if cfg!(fixel_mul16) {
+        shl_halves(m, e)
+    } else {
+        i64::from(m) << e
+    }
+}
+
+/// [`shl_small`] from 32-bit halves (`e < 64`).
+#[inline(always)]
+fn shl_halves(m: u32, e: u32) -> i64 {
+    let (lo, hi) = if e >= 32 {
+        (0, m << ((e - 32) & 31))
+    } else if e == 0 {
+        (m, 0)
+    } else {
+        (m << e, m >> (32 - e))
+    };
+    (i64::from(hi) << 32) | i64::from(lo)
+}
+
 /// `floor(x * 2^frac)` as an `i64`, exactly, from the bits of `x` (no float
 /// operation, so no soft-float call on FPU-less cores); saturates past
 /// `i64`, NaN gives 0. `frac` at most 62.
@@ -183,10 +208,12 @@ pub fn floor_fixed(x: f32, frac: u32) -> i64 {
     // |x| 2^frac = mant 2^e
     let e = if exp == 0 { -149 } else { exp - 150 } + frac.min(62) as i32;
     if e >= 0 {
-        if e > 39 || mant << e >= 1 << 62 {
+        // mant < 2^24 (at least 2^23 where e >= 0: a normal number), so
+        // mant 2^e < 2^62 exactly when e < 39.
+        if e >= 39 {
             return if neg { i64::MIN } else { i64::MAX };
         }
-        let v = mant << e;
+        let v = shl_small(mant as u32, e as u32);
         return if neg { -v } else { v };
     }
     let sh = (-e).min(63) as u32;
@@ -215,6 +242,42 @@ mod tests {
             for b in [bits, (bits & !0x7F_FFFF) | (m & 0x7F_FFFF)] {
                 let x = f32::from_bits(b);
                 assert_eq!(floor_i32(x), floor(x) as i32, "{x:e} ({b:#010x})");
+            }
+        }
+    }
+
+    /// The bit-level `floor(x 2^frac)` is the f64 one, saturated, for
+    /// every exponent, both signs and the fractions fixel uses and more;
+    /// and the shift from halves (ARMv6-M's) is the 64-bit shift.
+    #[test]
+    fn floor_fixed_is_the_f64_floor_and_its_shift_the_64_bit_one() {
+        let mut m = 0x0765_4321_u32;
+        for bits in (0..=0x1FFu32)
+            .flat_map(|se| (0..16).map(move |k| (se << 23) | ((k * 0x8_1F3B) & 0x7F_FFFF)))
+        {
+            m = m.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            for b in [bits, (bits & !0x7F_FFFF) | (m & 0x7F_FFFF)] {
+                let x = f32::from_bits(b);
+                if x.is_nan() {
+                    continue;
+                }
+                for frac in [0, 8, 12, 16, 24, 32, 40, 62] {
+                    let exact = (f64::from(x) * 2f64.powi(frac as i32)).floor();
+                    // Past 2^62 in magnitude it saturates.
+                    let want = if exact >= 2f64.powi(62) {
+                        i64::MAX
+                    } else if exact <= -(2f64.powi(62)) {
+                        i64::MIN
+                    } else {
+                        exact as i64
+                    };
+                    assert_eq!(floor_fixed(x, frac), want, "{x:e} ({b:#010x}) frac {frac}");
+                }
+            }
+        }
+        for e in 0..39 {
+            for m in [1u32 << 23, (1 << 24) - 1, 0x00A5_5A5A, 0x0080_0001, 0, 1] {
+                assert_eq!(shl_halves(m, e), i64::from(m) << e, "{m:#x} << {e}");
             }
         }
     }
