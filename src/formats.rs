@@ -315,6 +315,56 @@ fn shr_low32_halves(x: i64, s: u32) -> i32 {
     }
 }
 
+/// `x >> s` (arithmetic) for `s < 64`: on ARMv6-M from the two 32-bit
+/// halves (a 64-bit shift by a variable amount is a library call there),
+/// unless fixel is built for size. Set-up only.
+#[inline(always)]
+pub(crate) fn sar64(x: i64, s: u32) -> i64 {
+    if cfg!(all(fixel_mul16, not(fixel_small))) {
+        sar64_halves(x, s)
+    } else {
+        x >> (s & 63)
+    }
+}
+
+/// `x << s` (wrapping) for `s < 64`, as [`sar64`].
+#[inline(always)]
+pub(crate) fn shl64(x: i64, s: u32) -> i64 {
+    if cfg!(all(fixel_mul16, not(fixel_small))) {
+        shl64_halves(x, s)
+    } else {
+        x << (s & 63)
+    }
+}
+
+#[inline(always)]
+fn sar64_halves(x: i64, s: u32) -> i64 {
+    let (lo, hi) = (x as u32, (x >> 32) as i32);
+    let s = s & 63;
+    let (lo, hi) = if s >= 32 {
+        ((hi >> (s - 32)) as u32, hi >> 31)
+    } else if s == 0 {
+        (lo, hi)
+    } else {
+        ((lo >> s) | ((hi as u32) << (32 - s)), hi >> s)
+    };
+    (i64::from(hi) << 32) | i64::from(lo)
+}
+
+#[inline(always)]
+fn shl64_halves(x: i64, s: u32) -> i64 {
+    let (lo, hi) = (x as u32, (x >> 32) as u32);
+    let s = s & 63;
+    let (lo, hi) = if s >= 32 {
+        (0, lo << (s - 32))
+    } else if s == 0 {
+        (lo, hi)
+    } else {
+        (lo << s, (hi << s) | (lo >> (32 - s)))
+    };
+    ((u64::from(hi) << 32) | u64::from(lo)) as i64
+}
+
 /// `(x >> s) as i32` for `s < 32`, from the two 32-bit halves: four
 /// instructions on Cortex-M3 and up, where a 64-bit shift by a variable
 /// amount takes seven.
@@ -677,6 +727,21 @@ mod tests {
             let exact = (1u64 << 63) / u64::from(x);
             assert!(u64::from(recip_norm(x)).abs_diff(exact) <= 4, "{x:#x}");
             assert!(u64::from(recip_knot(x)).abs_diff(exact) <= 11, "{x:#x}");
+        }
+    }
+
+    #[test]
+    fn shifts_from_halves_are_the_64_bit_shifts() {
+        let mut r = crate::tests::Rng(0x5417_f7ed);
+        let xs: std::vec::Vec<i64> = [0, 1, -1, i64::MIN, i64::MAX, 1 << 31, -(1 << 31), 1 << 32]
+            .into_iter()
+            .chain((0..2000).map(|_| r.next() as i64))
+            .collect();
+        for x in xs {
+            for s in 0..64 {
+                assert_eq!(sar64_halves(x, s), x >> s, "{x:#x} >> {s}");
+                assert_eq!(shl64_halves(x, s), x << s, "{x:#x} << {s}");
+            }
         }
     }
 

@@ -19,7 +19,7 @@
 use crate::formats::{
     ATTR_BITS, ATTR_ONE, BARY_BITS, Bary, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS,
     PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz64, mul_ii, mul_iu, mul_wrapping,
-    mul_wrapping_short, recip_knot, shr_low32_short,
+    mul_wrapping_short, recip_knot, sar64, shl64, shr_low32_short,
 };
 use crate::mode::{FloatVertices, VertexPath};
 use crate::vertex::{Viewport, WinVertex};
@@ -210,9 +210,9 @@ impl BaryFn {
     /// multiples of 2^16).
     fn floor_shr(self, k: u32) -> BaryFn {
         BaryFn {
-            a: self.a >> k,
-            b: self.b >> k,
-            c: self.c >> k,
+            a: sar64(self.a, k),
+            b: sar64(self.b, k),
+            c: sar64(self.c, k),
         }
     }
 
@@ -488,7 +488,7 @@ pub(crate) fn setup_unchecked<const N: usize>(
     // [2^60, 2^62) (up exactly, or its top 29 bits), D' = D >> (32 + extra).
     let up = 61u32.saturating_sub(bits);
     let extra = bits.saturating_sub(61);
-    let d_small = ((d << up) >> (32 + extra)) as u32; // in [2^28, 2^29)
+    let d_small = sar64(shl64(d, up), 32 + extra) as u32; // in [2^28, 2^29)
     let inv_area = Recip::new32(d_small);
     let zk = DEPTH_FINE_BITS - DEPTH_FRAC_BITS;
     let dz = [v1.z - v0.z, v2.z - v0.z];
@@ -541,7 +541,7 @@ pub(crate) fn depth_step(f: [i64; 2], dz: [i32; 2], mant: u32, rs: i32) -> i32 {
     let zk = DEPTH_FINE_BITS - DEPTH_FRAC_BITS;
     let sh = (rs - ATTR_BITS as i32).clamp(0, 63) as u32;
     let term = |f: i64, dz: i32| {
-        let s = mul_iu((f >> ATTR_BITS) as i32, mant) >> sh;
+        let s = sar64(mul_iu((f >> ATTR_BITS) as i32, mant), sh);
         // floor(dz s / 2^30) = 4 dz hi + floor(dz lo / 2^30) for
         // s = hi 2^32 + lo: under 2^58 in magnitude (wrapping only beyond
         // the depth range).

@@ -2,7 +2,7 @@
 //! and the per-axis maths that reduce an index or a triangle's varyings.
 
 use super::texture::TEXEL_FRAC_BITS;
-use crate::formats::mul_wrapping;
+use crate::formats::{mul_wrapping, sar64, shl64};
 
 /// What happens to a texel index outside `0..n` on one axis (conventions §5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -120,7 +120,7 @@ impl Axis {
     pub(crate) fn varyings(&self, q: [i64; 3], shift: i64) -> [i32; 3] {
         let min = q[0].min(q[1]).min(q[2]);
         let k = match self.wrap.period_log2() {
-            Some(p) => (min >> (32 + p)) << (32 + p),
+            Some(p) => shl64(sar64(min, 32 + p), 32 + p),
             None => 0,
         };
         let n = i64::from(self.n);
