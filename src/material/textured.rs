@@ -226,8 +226,8 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
         let ((u, v), (du, dv)) = texel_steps(var, step);
         // The common square sizes with their masks as constants: the texel
         // is two bit-field extracts, an `or` and a load, and the loop keeps
-        // everything in registers. (Not on ARMv6-M, whose eight low
-        // registers spill either way: there they would only add code.)
+        // everything in registers. (ARMv6-M, with no bit-field extract,
+        // takes the variant below.)
         if cfg!(not(fixel_mul16)) {
             square_tables!(table, lw, lh, C, |table, L| {
                 let texel = move |u: u32, v: u32| {
@@ -412,8 +412,9 @@ impl<C: Texel, F: Filter> Shader<2> for Filtered<'_, C, F> {
             };
         }
         // The common square sizes with their masks as constants, which
-        // frees three registers of the loop (not on ARMv6-M: see Unfiltered).
-        if cfg!(not(fixel_mul16)) {
+        // frees three registers of the loop (on ARMv6-M not in builds for
+        // size: four more copies of the loop).
+        if cfg!(any(not(fixel_mul16), not(fixel_small))) {
             square_tables!(table, lw, lh, C, |table, L| {
                 const MW: u32 = (1 << L) - 1;
                 let texel = texel!(table, L, MW, MW << L, (1usize << (2 * L)) - 1);
