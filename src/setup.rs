@@ -199,9 +199,9 @@ impl BaryFn {
     /// The function times `2^k` (wrapping).
     fn scaled(self, k: u32) -> BaryFn {
         BaryFn {
-            a: self.a << k,
-            b: self.b << k,
-            c: self.c << k,
+            a: shl64(self.a, k),
+            b: shl64(self.b, k),
+            c: shl64(self.c, k),
         }
     }
 
@@ -460,10 +460,10 @@ pub(crate) fn setup_unchecked<const N: usize>(
     let bits = 64 - clz64(d as u64);
     let (g1, g2, dp) = if bits <= AREA_BITS {
         let up = AREA_BITS - bits;
-        (f1.scaled(up), f2.scaled(up), d << up)
+        (f1.scaled(up), f2.scaled(up), shl64(d, up))
     } else {
         let down = bits - AREA_BITS;
-        (f1.floor_shr(down), f2.floor_shr(down), d >> down)
+        (f1.floor_shr(down), f2.floor_shr(down), sar64(d, down))
     };
     let w = w.map(|w| w as i32); // 1..=2^24
     let unit = BaryFn { a: 0, b: 0, c: dp };
