@@ -554,7 +554,7 @@ const RECIP_SMALL: [u32; 32] = {
 /// fraction: carried pixel to pixel it lands within a unit of `b`.
 #[inline(always)]
 fn step(a: i32, b: i32, shift: u32, n: usize) -> Step {
-    let d = (i64::from(b) - i64::from(a)).clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32;
+    let d = b.saturating_sub(a); // (b - a clamped to the i32 range)
     match n {
         // d / 2^shift in 32.32 (shift in 1..32), from 32-bit halves: the
         // whole part `d >> shift`, the fraction the bits shifted out.
