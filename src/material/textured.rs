@@ -165,9 +165,10 @@ impl<'a, C: Texel> Unfiltered<'a, C> {
 
 impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
     type Color = C;
-    // (Not on ARMv6-M, where the loop spills either way: there the one
-    // call per span is the span stage's.)
-    const SPAN_LOOP_OUT_OF_LINE: bool = cfg!(not(fixel_mul16));
+    // (Not on ARMv6-M built for size, where the loop spills either way:
+    // there the one call per span is the span stage's. At opt-level 3 the
+    // direct call is cheaper there too: 178.7 -> 172.3 insns/px.)
+    const SPAN_LOOP_OUT_OF_LINE: bool = cfg!(not(all(fixel_mul16, fixel_small)));
     fn triangle(&self, corners: &[Corner; 3]) -> [[i32; 2]; 3] {
         self.sampler
             .varyings::<Nearest>(corners.each_ref().map(|c| c.uv))
@@ -462,9 +463,10 @@ fn texel_steps(var: [i32; 2], step: [Step; 2]) -> ((u32, u32), (u32, u32)) {
 
 /// [`Unfiltered`]'s pow2 span loop ([`span_loop`]) out of line: alone it
 /// keeps the texel's table, the steps and depth in registers (on ARMv6-M
-/// inlined into the span stage's call: see `SPAN_LOOP_OUT_OF_LINE`).
-#[cfg_attr(fixel_mul16, inline(always))]
-#[cfg_attr(not(fixel_mul16), inline(never))]
+/// built for size inlined into the span stage's call: see
+/// `SPAN_LOOP_OUT_OF_LINE`).
+#[cfg_attr(all(fixel_mul16, fixel_small), inline(always))]
+#[cfg_attr(not(all(fixel_mul16, fixel_small)), inline(never))]
 fn nearest_loop<C: Texel, const DEPTH: bool>(
     pixels: &mut [C],
     depth: &mut [u16],
