@@ -2,7 +2,7 @@
 //! and the per-axis maths that reduce an index or a triangle's varyings.
 
 use super::texture::TEXEL_FRAC_BITS;
-use crate::formats::{mul_wrapping, sar64, shl64};
+use crate::formats::mul_wrapping;
 
 /// What happens to a texel index outside `0..n` on one axis (conventions §5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -120,7 +120,9 @@ impl Axis {
     pub(crate) fn varyings(&self, q: [i64; 3], shift: i64) -> [i32; 3] {
         let min = q[0].min(q[1]).min(q[2]);
         let k = match self.wrap.period_log2() {
-            Some(p) => shl64(sar64(min, 32 + p), 32 + p),
+            // floor(min / 2^(32 + p)) 2^(32 + p): min's high word with its
+            // low p bits cleared (p is 0 or 1), its low word 0.
+            Some(p) => i64::from(((min >> 32) as i32) & (!0i32 << (p & 31))) << 32,
             None => 0,
         };
         let n = i64::from(self.n);
@@ -135,8 +137,9 @@ impl Axis {
             } else {
                 r.saturating_mul(n)
             };
+            // |s| <= 2^43 and |shift| < 2^12: the difference cannot wrap.
             let s = p >> (32 - TEXEL_FRAC_BITS);
-            s.saturating_sub(shift)
+            s.wrapping_sub(shift)
                 .clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
         })
     }
