@@ -159,6 +159,7 @@ impl<'a> Mesh<'a> {
 
     /// Everything stored at vertex `i`, as the shading stage sees it.
     /// `i` must be in range (it is for every index of a validated mesh).
+    #[inline]
     pub fn corner(&self, i: u16) -> Corner {
         let i = usize::from(i);
         Corner {
@@ -205,7 +206,11 @@ impl<'a> MeshTriangle<'a> {
     }
 
     /// The three corners.
+    #[inline]
     pub fn corners(&self) -> [Corner; 3] {
-        self.indices.map(|i| self.mesh.corner(i))
+        // (Written out: through `map` the compiler kept an out-of-line
+        // helper that builds every field, used or not.)
+        let [a, b, c] = self.indices;
+        [self.mesh.corner(a), self.mesh.corner(b), self.mesh.corner(c)]
     }
 }
