@@ -31,6 +31,24 @@ macro_rules! square_tables {
     };
 }
 
+/// The body of [`Shader::with_shade`] for a sampler's square power-of-two
+/// repeats (not in builds for size): `body` runs with `$shade`, a closure
+/// that may use `$t` (the table as an array of `2^(2 L)` texels), `$L` and
+/// `$fallback`; for other tables with `shade` itself.
+macro_rules! with_square_shade {
+    ($self:ident, $body:ident, |$t:ident, $L:ident, $fallback:ident| $shade:expr) => {{
+        if let (false, Some(Pow2 { table, lw, lh })) =
+            (cfg!(fixel_small), $self.sampler.pow2_repeat)
+        {
+            let $fallback = $self.sampler.texture.fallback;
+            square_tables!(table, lw, lh, C, |$t, $L| {
+                return $body.call($shade);
+            });
+        }
+        $body.call(move |v: &[i32; 2]| $self.shade(v))
+    }};
+}
+
 /// A filtered texture at the interpolated uv, in any output colour `O`.
 /// Varyings: `[s', t']` in [`TexelCoord`].
 ///
@@ -184,19 +202,14 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
     /// the texture's first `2^(2 L)` texels).
     #[inline(always)]
     fn with_shade<B: ShadeBody<2, C>>(&self, body: B) -> B::Out {
-        if let (false, Some(Pow2 { table, lw, lh })) = (cfg!(fixel_small), self.sampler.pow2_repeat)
-        {
-            let fallback = self.sampler.texture.fallback;
-            square_tables!(table, lw, lh, C, |table, L| {
-                const M: u32 = (1 << L) - 1;
-                return body.call(move |v: &[i32; 2]| {
-                    let (s, t) = (v[0] >> TEXEL_FRAC_BITS, v[1] >> TEXEL_FRAC_BITS);
-                    let i = (t as u32 & M) << L | (s as u32 & M);
-                    table.get(i as usize).copied().unwrap_or(fallback)
-                });
-            });
-        }
-        body.call(move |v: &[i32; 2]| self.shade(v))
+        with_square_shade!(self, body, |table, L, fallback| {
+            move |v: &[i32; 2]| {
+                let m: u32 = (1 << L) - 1;
+                let (s, t) = (v[0] >> TEXEL_FRAC_BITS, v[1] >> TEXEL_FRAC_BITS);
+                let i = (t as u32 & m) << L | (s as u32 & m);
+                table.get(i as usize).copied().unwrap_or(fallback)
+            }
+        })
     }
 
     /// Power-of-two tables with repeat: the texel address steps in 16.16
@@ -356,24 +369,19 @@ impl<C: Texel, F: Filter> Shader<2> for Filtered<'_, C, F> {
     /// texels).
     #[inline(always)]
     fn with_shade<B: ShadeBody<2, C>>(&self, body: B) -> B::Out {
-        if let (false, Some(Pow2 { table, lw, lh })) = (cfg!(fixel_small), self.sampler.pow2_repeat)
-        {
-            let fallback = self.sampler.texture.fallback;
-            square_tables!(table, lw, lh, C, |table, L| {
-                const M: u32 = (1 << L) - 1;
-                return body.call(move |v: &[i32; 2]| {
-                    let (s, t) = (v[0] as u32, v[1] as u32);
-                    let (i, j) = (s >> TEXEL_FRAC_BITS, t >> TEXEL_FRAC_BITS);
-                    let (x0, x1) = (i & M, i.wrapping_add(1) & M);
-                    let (y0, y1) = ((j & M) << L, (j.wrapping_add(1) & M) << L);
-                    let at = |i: u32| table.get(i as usize).copied().unwrap_or(fallback);
-                    let c = [at(y0 | x0), at(y0 | x1), at(y1 | x0), at(y1 | x1)];
-                    let frac = |x: u32| F::weight(x & ((1 << TEXEL_FRAC_BITS) - 1));
-                    C::mean4(c, bilinear_weights(frac(s), frac(t)))
-                });
-            });
-        }
-        body.call(move |v: &[i32; 2]| self.shade(v))
+        with_square_shade!(self, body, |table, L, fallback| {
+            move |v: &[i32; 2]| {
+                let m: u32 = (1 << L) - 1;
+                let (s, t) = (v[0] as u32, v[1] as u32);
+                let (i, j) = (s >> TEXEL_FRAC_BITS, t >> TEXEL_FRAC_BITS);
+                let (x0, x1) = (i & m, i.wrapping_add(1) & m);
+                let (y0, y1) = ((j & m) << L, (j.wrapping_add(1) & m) << L);
+                let at = |i: u32| table.get(i as usize).copied().unwrap_or(fallback);
+                let c = [at(y0 | x0), at(y0 | x1), at(y1 | x0), at(y1 | x1)];
+                let frac = |x: u32| F::weight(x & ((1 << TEXEL_FRAC_BITS) - 1));
+                C::mean4(c, bilinear_weights(frac(s), frac(t)))
+            }
+        })
     }
 
     /// Power-of-two tables with repeat: as [`Unfiltered`]'s loop, the
