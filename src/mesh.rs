@@ -211,6 +211,10 @@ impl<'a> MeshTriangle<'a> {
         // (Written out: through `map` the compiler kept an out-of-line
         // helper that builds every field, used or not.)
         let [a, b, c] = self.indices;
-        [self.mesh.corner(a), self.mesh.corner(b), self.mesh.corner(c)]
+        [
+            self.mesh.corner(a),
+            self.mesh.corner(b),
+            self.mesh.corner(c),
+        ]
     }
 }
