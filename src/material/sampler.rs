@@ -159,13 +159,8 @@ impl<'a, C: Texel> Sampler<'a, C> {
                 .rgb()
                 .map(|c| u32::from(c) << FILTERED_FRAC_BITS);
         }
-        let ([c00, c10, c01, c11], fw, gw) = self.quad::<F>(s, t);
-        let (c00, c10, c01, c11) = (c00.rgb(), c10.rgb(), c01.rgb(), c11.rgb());
-        core::array::from_fn(|k| {
-            let top = lerp(c00[k].into(), c10[k].into(), fw);
-            let bottom = lerp(c01[k].into(), c11[k].into(), fw);
-            (lerp(top, bottom, gw) + (1 << 15)) >> 16
-        })
+        let (c, fw, gw) = self.quad::<F>(s, t);
+        filter_rgb(c, fw, gw)
     }
 
     /// Filter `F` at varyings `(s', t')` in the texel's own channel depth
@@ -251,6 +246,49 @@ impl<'a, C: Texel> From<Texture<'a, C>> for Sampler<'a, C> {
     fn from(t: Texture<'a, C>) -> Self {
         Sampler::new(t)
     }
+}
+
+/// [`Sampler::filter`]'s mean of four texels `[c00, c10, c01, c11]` with
+/// the far column's and row's weights: 8.8 channels.
+#[inline(always)]
+pub(crate) fn filter_rgb<C: Texel>(c: [C; 4], fw: FilterWeight, gw: FilterWeight) -> [u32; 3] {
+    let [c00, c10, c01, c11] = c.map(|c| c.rgb());
+    core::array::from_fn(|k| {
+        let top = lerp(c00[k].into(), c10[k].into(), fw);
+        let bottom = lerp(c01[k].into(), c11[k].into(), fw);
+        (lerp(top, bottom, gw) + (1 << 15)) >> 16
+    })
+}
+
+/// [`Sampler::quad`] for a square power-of-two repeat of side `2^L`
+/// whose texels are `table` (the texture's first `2^(2 L)`): the same four
+/// texels and weights, with the masks as constants (a `table` of that
+/// length known to the compiler leaves no bounds check).
+#[inline(always)]
+pub(crate) fn square_quad<C: Copy, F: Filter, const L: u32>(
+    table: &[C],
+    fallback: C,
+    v: &[i32; 2],
+) -> ([C; 4], FilterWeight, FilterWeight) {
+    let m: u32 = (1 << L) - 1;
+    let (s, t) = (v[0] as u32, v[1] as u32);
+    let (i, j) = (s >> TEXEL_FRAC_BITS, t >> TEXEL_FRAC_BITS);
+    let (x0, x1) = (i & m, i.wrapping_add(1) & m);
+    let (y0, y1) = ((j & m) << L, (j.wrapping_add(1) & m) << L);
+    let at = |i: u32| table.get(i as usize).copied().unwrap_or(fallback);
+    let c = [at(y0 | x0), at(y0 | x1), at(y1 | x0), at(y1 | x1)];
+    let frac = |x: u32| F::weight(x & FRAC_MASK as u32);
+    (c, frac(s), frac(t))
+}
+
+/// The nearest texel of a square power-of-two repeat of side `2^L` (as
+/// [`square_quad`]).
+#[inline(always)]
+pub(crate) fn square_nearest<C: Copy, const L: u32>(table: &[C], fallback: C, v: &[i32; 2]) -> C {
+    let m: u32 = (1 << L) - 1;
+    let (s, t) = (v[0] >> TEXEL_FRAC_BITS, v[1] >> TEXEL_FRAC_BITS);
+    let i = (t as u32 & m) << L | (s as u32 & m);
+    table.get(i as usize).copied().unwrap_or(fallback)
 }
 
 /// The four texels' weights `[w00, w10, w01, w11]` (0.12, summing to

@@ -467,14 +467,15 @@ impl<C> crate::ShadeBody<2, C> for ShadeAll<'_> {
     }
 }
 
-/// The nearest and filtered shaders' specialised shade functions (the
-/// square power-of-two tables) give `shade`'s colour, at random varyings
+/// The texture shaders' specialised shade functions (`Unfiltered`,
+/// `Filtered` and `Textured` on the square power-of-two tables) give
+/// `shade`'s colour, at random varyings
 /// (any sign, any size) and at each tile's edges, for every table size
 /// they specialise and for tables they do not (fails if a mask, a row
 /// stride or a neighbour is off).
 #[test]
 fn with_shade_is_shade() {
-    use crate::material::{Filtered, Hermite, Unfiltered};
+    use crate::material::{Filtered, Hermite, Textured, Unfiltered};
     let mut r = Rng(0x5a5e_0001);
     let mut vs: Vec<[i32; 2]> = (0..4000)
         .map(|_| [r.next() as i32, r.next() as i32])
@@ -509,5 +510,20 @@ fn with_shade_is_shade() {
         check("bilinear", b.with_shade(ShadeAll(&vs)), &|v| b.shade(v));
         let hm = Filtered::<_, Hermite>::new(t.into());
         check("hermite", hm.with_shade(ShadeAll(&vs)), &|v| hm.shade(v));
+        // Textured, in 8-bit channels, into Rgb888 and Rgb565.
+        macro_rules! textured {
+            ($name:literal, $f:ty) => {{
+                let a = Textured::<_, $f, Rgb888>::new(t.into());
+                let got: Vec<Rgb888> = a.with_shade(ShadeAll(&vs));
+                for (v, g) in vs.iter().zip(got) {
+                    assert_eq!(g, a.shade(v), "textured {} {w}x{h} at {v:?}", $name);
+                }
+                let b = Textured::<_, $f, Rgb565>::new(t.into());
+                check($name, b.with_shade(ShadeAll(&vs)), &|v| b.shade(v));
+            }};
+        }
+        textured!("textured nearest", Nearest);
+        textured!("textured bilinear", Bilinear);
+        textured!("textured hermite", Hermite);
     }
 }

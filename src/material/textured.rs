@@ -6,7 +6,7 @@ use core::marker::PhantomData;
 use embedded_graphics_core::pixelcolor::{PixelColor, Rgb888};
 
 use super::filter::{Bilinear, Filter, Hermite, Nearest};
-use super::sampler::{Pow2, Sampler, bilinear_weights};
+use super::sampler::{Pow2, Sampler, bilinear_weights, filter_rgb, square_nearest, square_quad};
 use super::texture::{FILTERED_FRAC_BITS, TEXEL_FRAC_BITS, Texel, TexelCoord, rgb888};
 use crate::formats::{DEPTH_FINE_BITS, DepthFine, MODULATION_FRAC_BITS, Step};
 use crate::{Corner, ShadeBody, Shader};
@@ -155,6 +155,24 @@ impl<C: Texel, F: Filter, O: PixelColor + From<Rgb888>> Shader<2> for Textured<'
         let [s, t] = v.map(TexelCoord::from_bits);
         O::from(rgb888(self.sampler.filter::<F>(s, t)))
     }
+
+    /// The common square power-of-two repeats with their masks as
+    /// constants: the same texels and weights as [`shade`](Self::shade).
+    #[inline(always)]
+    fn with_shade<B: ShadeBody<2, O>>(&self, body: B) -> B::Out {
+        with_square_shade!(self, body, |table, L, fallback| {
+            move |v: &[i32; 2]| {
+                let rgb = if F::INTERPOLATES {
+                    let (c, fw, gw) = square_quad::<C, F, L>(table, fallback, v);
+                    filter_rgb(c, fw, gw)
+                } else {
+                    let c = square_nearest::<C, L>(table, fallback, v).rgb();
+                    c.map(|c| u32::from(c) << FILTERED_FRAC_BITS)
+                };
+                O::from(rgb888(rgb))
+            }
+        })
+    }
 }
 
 /// The nearest texel itself, written without conversion (output colour =
@@ -203,12 +221,7 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
     #[inline(always)]
     fn with_shade<B: ShadeBody<2, C>>(&self, body: B) -> B::Out {
         with_square_shade!(self, body, |table, L, fallback| {
-            move |v: &[i32; 2]| {
-                let m: u32 = (1 << L) - 1;
-                let (s, t) = (v[0] >> TEXEL_FRAC_BITS, v[1] >> TEXEL_FRAC_BITS);
-                let i = (t as u32 & m) << L | (s as u32 & m);
-                table.get(i as usize).copied().unwrap_or(fallback)
-            }
+            move |v: &[i32; 2]| square_nearest::<C, L>(table, fallback, v)
         })
     }
 
@@ -371,15 +384,8 @@ impl<C: Texel, F: Filter> Shader<2> for Filtered<'_, C, F> {
     fn with_shade<B: ShadeBody<2, C>>(&self, body: B) -> B::Out {
         with_square_shade!(self, body, |table, L, fallback| {
             move |v: &[i32; 2]| {
-                let m: u32 = (1 << L) - 1;
-                let (s, t) = (v[0] as u32, v[1] as u32);
-                let (i, j) = (s >> TEXEL_FRAC_BITS, t >> TEXEL_FRAC_BITS);
-                let (x0, x1) = (i & m, i.wrapping_add(1) & m);
-                let (y0, y1) = ((j & m) << L, (j.wrapping_add(1) & m) << L);
-                let at = |i: u32| table.get(i as usize).copied().unwrap_or(fallback);
-                let c = [at(y0 | x0), at(y0 | x1), at(y1 | x0), at(y1 | x1)];
-                let frac = |x: u32| F::weight(x & ((1 << TEXEL_FRAC_BITS) - 1));
-                C::mean4(c, bilinear_weights(frac(s), frac(t)))
+                let (c, fw, gw) = square_quad::<C, F, L>(table, fallback, v);
+                C::mean4(c, bilinear_weights(fw, gw))
             }
         })
     }
