@@ -252,7 +252,8 @@ impl<'a, C: Texel> From<Texture<'a, C>> for Sampler<'a, C> {
 /// the far column's and row's weights: 8.8 channels.
 #[inline(always)]
 pub(crate) fn filter_rgb<C: Texel>(c: [C; 4], fw: FilterWeight, gw: FilterWeight) -> [u32; 3] {
-    let [c00, c10, c01, c11] = c.map(|c| c.rgb());
+    let [c00, c10, c01, c11] = c;
+    let (c00, c10, c01, c11) = (c00.rgb(), c10.rgb(), c01.rgb(), c11.rgb());
     core::array::from_fn(|k| {
         let top = lerp(c00[k].into(), c10[k].into(), fw);
         let bottom = lerp(c01[k].into(), c11[k].into(), fw);
