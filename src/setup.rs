@@ -642,30 +642,9 @@ impl<const N: usize> Triangle<N> {
         self.mix(knot_weights(den, p1, p2))
     }
 
-    /// [`resolve`](Self::resolve) with only the shortcut for the shift 31
-    /// (where `Q` is in `[2^60, 2^61)`), for the per-pixel loop's pixels
-    /// beyond its runs on ARMv6-M: a smaller knot, the same values.
-    #[inline(always)]
-    pub fn resolve_31(&self, p: &Planes) -> [i32; N] {
-        if N == 0 {
-            return self.var0;
-        }
-        if (p[2] >> 32) as u32 >> 28 == 1 {
-            let den = shr_low32_short(p[2], 31) as u32;
-            let (p1, p2) = (shr_low32_short(p[0], 31), shr_low32_short(p[1], 31));
-            return self.mix(knot_weights(den, p1, p2));
-        }
-        // ([`shifted`] written out: through the function, the per-pixel
-        // loop around this knot spilled more on ARMv6-M, 527 -> 535
-        // insns/px.)
-        let s = knot_shift(p[2]);
-        let den = (shr_low32_short(p[2], s) as u32 & ((1 << 30) - 1)) | 1 << 29;
-        let (p1, p2) = (shr_low32_short(p[0], s), shr_low32_short(p[1], s));
-        self.mix(knot_weights(den, p1, p2))
-    }
-
-    /// [`resolve`](Self::resolve) with the shift counted whatever `Q` is.
-    #[inline(always)]
+    /// [`resolve`](Self::resolve) with the shift counted whatever `Q` is:
+    /// the shortcuts' reference in the tests.
+    #[cfg(test)]
     pub fn resolve_any(&self, p: &Planes) -> [i32; N] {
         if N == 0 {
             return self.var0;

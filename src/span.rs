@@ -722,7 +722,7 @@ impl Run {
     /// One pixel where the planes are `p`, whatever `Q` is: `Q`, `P_1`,
     /// `P_2` shifted as a knot shifts them ([`shifted`]), as a run with no
     /// step. Its check holds (the den's bit 29 is set, bit 30 clear), and
-    /// its pixel is the knot's ([`Triangle::resolve_any`]).
+    /// its pixel is the knot's ([`Triangle::resolve`] with the counted shift).
     #[inline(always)]
     fn knot(p: &Planes) -> Run {
         let (den, p1, p2) = shifted(p);

@@ -535,7 +535,6 @@ fn knot_shortcut_equals_the_counted_shift() {
         tried += 1;
         let any = tri.resolve_any(&p);
         assert_eq!(tri.resolve(&p), any, "{p:?}");
-        assert_eq!(tri.resolve_31(&p), any, "{p:?}");
     }
     assert!(shortcut > 50_000, "{shortcut} of {tried} took the shortcut");
 }
