@@ -490,7 +490,34 @@ fn nearest_loop<C: Texel, const DEPTH: bool>(
     dz: i32,
     texel: impl Fn(u32, u32) -> C,
 ) {
-    span_loop::<C, DEPTH>(pixels, depth, uv, duv, z, dz, texel);
+    if !DEPTH {
+        return span_loop::<C, DEPTH>(pixels, depth, uv, duv, z, dz, texel);
+    }
+    // From the last pixel back to the first: pixel `i`'s `u`, `v` and
+    // depth are the first's plus `i` steps, exact modulo 2^32 whichever
+    // way they are stepped, so the bits are the forward loop's. Counting
+    // down, one index serves both slices and the end test is the index's
+    // own flag (M4: 87.6 -> 85.9 insns/px; the filtered loops are faster
+    // forward).
+    let n = pixels.len().min(depth.len());
+    let back = |x: u32, dx: u32| x.wrapping_add(dx.wrapping_mul(n as u32));
+    let (mut u, mut v, mut z) = (back(uv.0, duv.0), back(uv.1, duv.1), back(z, dz as u32));
+    let mut i = n;
+    while i > 0 {
+        i -= 1;
+        u = u.wrapping_sub(duv.0);
+        v = v.wrapping_sub(duv.1);
+        z = z.wrapping_sub(dz as u32);
+        // (The barrier of `span_loop`: no unrolling, no spills.)
+        core::hint::black_box(());
+        let zz = (z >> DEPTH_FINE_BITS) as u16;
+        if let (Some(d), Some(p)) = (depth.get_mut(i), pixels.get_mut(i))
+            && zz < *d
+        {
+            *d = zz;
+            *p = texel(u, v);
+        }
+    }
 }
 
 /// The pow2 span loop of [`Unfiltered`] and [`Filtered`]: `texel(u, v)` at
