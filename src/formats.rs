@@ -396,6 +396,37 @@ pub fn mul_short(a: i32, b: u16) -> i64 {
     }
 }
 
+/// `floor((l_1 d_1 + l_2 d_2) / 2^30)` for `d_k` in `(-2^15, 2^15)`, exact
+/// (the sum is under 2^47 in magnitude, so the quotient fits an `i32`):
+/// the varyings' weighted sum at a knot for a triangle whose corners'
+/// varyings differ by less than 2^15 units. From 16-bit halves of the
+/// weights: four 32-bit products where two [`mul_ii`]s take eight on
+/// ARMv6-M. The same value as the 64-bit sum on every target.
+///
+/// ```
+/// use fixel::formats::mix_short;
+/// let (l, d) = ([i32::MIN, 1 << 30], [-32_767, 32_767]);
+/// let exact = (-(1i64 << 31) * -32_767 + (1i64 << 30) * 32_767) >> 30;
+/// assert_eq!(i64::from(mix_short(l, d)), exact);
+/// ```
+#[inline(always)]
+pub fn mix_short(l: [i32; 2], d: [i32; 2]) -> i32 {
+    // l_k = h_k 2^16 + o_k (o_k unsigned): |h_k d_k| < 2^30, |o_k d_k| < 2^31.
+    let (h, o) = (l.map(|l| l >> 16), l.map(|l| l & 0xFFFF));
+    let b = [o[0].wrapping_mul(d[0]), o[1].wrapping_mul(d[1])];
+    // The sum is m 2^16 + r with 0 <= r < 2^16, m = sum h_k d_k + sum
+    // floor(b_k / 2^16) + the carry of the b_k's low halves; |m| < 2^31,
+    // so its wrapping sum is exact, and floor(sum / 2^30) = floor(m / 2^14).
+    let carry = ((b[0] & 0xFFFF) + (b[1] & 0xFFFF)) >> 16;
+    let m = h[0]
+        .wrapping_mul(d[0])
+        .wrapping_add(h[1].wrapping_mul(d[1]))
+        .wrapping_add(b[0] >> 16)
+        .wrapping_add(b[1] >> 16)
+        .wrapping_add(carry);
+    m >> 14
+}
+
 #[inline(always)]
 fn mul_short_halves(a: i32, b: u16) -> i64 {
     // a = ah 2^16 + al with al unsigned: |ah b| < 2^31, al b < 2^32.
@@ -727,6 +758,42 @@ mod tests {
             let exact = (1u64 << 63) / u64::from(x);
             assert!(u64::from(recip_norm(x)).abs_diff(exact) <= 4, "{x:#x}");
             assert!(u64::from(recip_knot(x)).abs_diff(exact) <= 11, "{x:#x}");
+        }
+    }
+
+    #[test]
+    fn mix_short_is_the_64_bit_sum() {
+        let mut r = crate::tests::Rng(0x3c1d_05e1);
+        let ends = [
+            0,
+            1,
+            -1,
+            i32::MIN,
+            i32::MAX,
+            1 << 30,
+            -(1 << 30),
+            0xFFFF,
+            0x1_0000,
+        ];
+        let d_ends = [0, 1, -1, 32_767, -32_767, 0x7F00, -0x100];
+        let mut cases = std::vec::Vec::new();
+        for &l1 in &ends {
+            for &l2 in &ends {
+                for &d1 in &d_ends {
+                    for &d2 in &d_ends {
+                        cases.push(([l1, l2], [d1, d2]));
+                    }
+                }
+            }
+        }
+        let d = |r: &mut crate::tests::Rng| (r.next() as i32) % 32_768;
+        cases.extend(
+            (0..200_000).map(|_| ([r.next() as i32, r.next() as i32], [d(&mut r), d(&mut r)])),
+        );
+        for (l, dd) in cases {
+            let exact =
+                (i64::from(l[0]) * i64::from(dd[0]) + i64::from(l[1]) * i64::from(dd[1])) >> 30;
+            assert_eq!(i64::from(mix_short(l, dd)), exact, "{l:?} {dd:?}");
         }
     }
 

@@ -18,8 +18,8 @@
 
 use crate::formats::{
     ATTR_BITS, ATTR_ONE, BARY_BITS, Bary, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS,
-    PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz64, mul_ii, mul_iu, mul_wrapping,
-    mul_wrapping_short, recip_knot, sar64, shl64, shr_low32_short,
+    PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz64, mix_short, mul_ii, mul_iu,
+    mul_wrapping, mul_wrapping_short, recip_knot, sar64, shl64, shr_low32_short,
 };
 use crate::mode::{FloatVertices, VertexPath};
 use crate::vertex::{Viewport, WinVertex};
@@ -315,6 +315,9 @@ pub struct Triangle<const N: usize> {
     hi: [i32; N],
     /// Depth's change per pixel to the right, in [`DepthFine`] units.
     pub dz_dx: i32,
+    /// On ARMv6-M, every difference in `dvar` is under 2^15 in magnitude,
+    /// so the knot's sums can take [`mix_short`] (elsewhere `false`).
+    short: bool,
 }
 
 /// Values at one pixel: varyings and depth (rounding offset included).
@@ -484,6 +487,7 @@ pub(crate) fn setup_unchecked<const N: usize>(
         lo[k] = v0.var[k].min(v1.var[k]).min(v2.var[k]);
         hi[k] = v0.var[k].max(v1.var[k]).max(v2.var[k]);
     }
+    let short = cfg!(fixel_mul16) && dvar.iter().flatten().all(|d| d.unsigned_abs() < 1 << 15);
     // Depth's gradients through one reciprocal of the area: D scaled into
     // [2^60, 2^62) (up exactly, or its top 29 bits), D' = D >> (32 + extra).
     let up = 61u32.saturating_sub(bits);
@@ -518,6 +522,7 @@ pub(crate) fn setup_unchecked<const N: usize>(
         lo,
         hi,
         dz_dx,
+        short,
     }
 }
 
@@ -659,11 +664,17 @@ impl<const N: usize> Triangle<N> {
     pub fn mix(&self, [l1, l2]: [Bary; 2]) -> [i32; N] {
         let mut var = self.var0;
         for k in 0..N {
+            let d = [self.dvar[0][k], self.dvar[1][k]];
             // sum_k l_k (a_k - a_0) / 2^30: each product under 2^61 in
             // magnitude (|l_k| <= 2^30 and |a_k - a_0| < 2^31 on the
             // triangle; beyond it the sum wraps and is clamped below).
-            let num = mul_ii(l1, self.dvar[0][k]).wrapping_add(mul_ii(l2, self.dvar[1][k]));
-            let q = shr_low32_short(num, 30);
+            // On ARMv6-M, for differences under 2^15, the same value from
+            // half the 32-bit products.
+            let q = if cfg!(fixel_mul16) && self.short {
+                mix_short([l1, l2], d)
+            } else {
+                shr_low32_short(mul_ii(l1, d[0]).wrapping_add(mul_ii(l2, d[1])), 30)
+            };
             // The clamp to the corners' range only acts beyond the
             // triangle's unsnapped edges (pixels the snap adds); max and
             // min rather than `clamp`, which has a panic path.
