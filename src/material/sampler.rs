@@ -47,6 +47,10 @@ pub struct Sampler<'a, C> {
     /// sampler is made; the per-pixel code then masks and shifts instead of
     /// dispatching on the wrap mode.
     pub(super) pow2_repeat: Option<Pow2<'a, C>>,
+    /// For a square power-of-two repeat of 32 to 256 texels a side, log2
+    /// of the side (5 to 8), else 0: the fast paths' one test of the table
+    /// kind ([`square_tables!`](super::textured)), decided here.
+    pub(super) square: u32,
 }
 
 /// A power-of-two table with repeat on both axes, as the fast paths use it.
@@ -69,6 +73,7 @@ impl<'a, C: Texel> Sampler<'a, C> {
             v: Axis::new(texture.height, Wrap::Repeat),
             origin: Origin::Centre,
             pow2_repeat: None,
+            square: 0,
         }
         .wrap(Wrap::Repeat, Wrap::Repeat)
     }
@@ -84,10 +89,15 @@ impl<'a, C: Texel> Sampler<'a, C> {
         } else {
             None
         };
+        let square = match pow2_repeat {
+            Some(Pow2 { lw, lh, .. }) if lw == lh && (5..=8).contains(&lw) => lw,
+            _ => 0,
+        };
         Sampler {
             u: Axis::new(t.width, u),
             v: Axis::new(t.height, v),
             pow2_repeat,
+            square,
             ..self
         }
     }

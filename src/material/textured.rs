@@ -11,17 +11,28 @@ use super::texture::{FILTERED_FRAC_BITS, TEXEL_FRAC_BITS, Texel, TexelCoord, rgb
 use crate::formats::{DEPTH_FINE_BITS, DepthFine, MODULATION_FRAC_BITS, Step};
 use crate::{Corner, ShadeBody, Shader};
 
-/// Runs `body` with `table` as an array of `2^(2 L)` texels and `L` a
-/// constant, when the table is square with `L` (log2 of its side) one of
-/// 5 to 8: the span loops' masks are then constants.
+/// Runs `body` with `$t` the first `2^(2 L)` texels of `$table` as an
+/// array and `L` a constant, when the sampler `$sampler` is a square
+/// power-of-two repeat with `L` (log2 of its side) one of 5 to 8 (its
+/// `square`, decided when it is made): the span loops' masks are then
+/// constants. One test of the kind and one of the length. (`sides $lw,
+/// $lh` tests the sides instead: the filtered span loop takes it except on
+/// ARMv6-M, as with the one test LLVM allocates that loop's registers
+/// worse on the M4, 165.0 -> 168.3 insns/px, and better on ARMv6-M,
+/// 389.0 -> 381.8.)
 macro_rules! square_tables {
-    ($table:expr, $lw:expr, $lh:expr, $C:ty, |$t:ident, $L:ident| $body:block) => {
-        square_tables!(@sizes $table, $lw, $lh, $C, $t, $L, $body, 5, 6, 7, 8)
+    ($sampler:expr, $table:expr, $C:ty, |$t:ident, $L:ident| $body:block) => {
+        square_tables!(@sizes $sampler.square, $table, $C, $t, $L, $body, 5, 6, 7, 8)
     };
-    (@sizes $table:expr, $lw:expr, $lh:expr, $C:ty, $t:ident, $L:ident, $body:block, $($l:literal),*) => {
-        match ($lw, $lh) {
-            $(($l, $l) => {
-                if let Ok($t) = <&[$C; 1 << (2 * $l)]>::try_from($table) {
+    (sides $lw:expr, $lh:expr, $table:expr, $C:ty, |$t:ident, $L:ident| $body:block) => {
+        if $lw == $lh {
+            square_tables!(@sizes $lw, $table, $C, $t, $L, $body, 5, 6, 7, 8)
+        }
+    };
+    (@sizes $kind:expr, $table:expr, $C:ty, $t:ident, $L:ident, $body:block, $($l:literal),*) => {
+        match $kind {
+            $($l => {
+                if let Some($t) = $table.first_chunk::<{ 1 << (2 * $l) }>() {
                     const $L: u32 = $l;
                     $body
                 }
@@ -37,11 +48,9 @@ macro_rules! square_tables {
 /// `$fallback`; for other tables with `shade` itself.
 macro_rules! with_square_shade {
     ($self:ident, $body:ident, |$t:ident, $L:ident, $fallback:ident| $shade:expr) => {{
-        if let (false, Some(Pow2 { table, lw, lh })) =
-            (cfg!(fixel_small), $self.sampler.pow2_repeat)
-        {
+        if !cfg!(fixel_small) {
             let $fallback = $self.sampler.texture.fallback;
-            square_tables!(table, lw, lh, C, |$t, $L| {
+            square_tables!($self.sampler, $self.sampler.texture.texels, C, |$t, $L| {
                 return $body.call($shade);
             });
         }
@@ -241,22 +250,13 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
         dz: i32,
     ) {
         let t = &self.sampler.texture;
-        let Some(Pow2 { table, lw, lh }) = self.sampler.pow2_repeat else {
-            return nearest_span_general::<C, DEPTH>(self, pixels, depth, var, step, z, dz);
-        };
-        // The table has 2^(lw + lh) texels, so the row and column masks
-        // together are `last`: masking with it again costs one `and` and
-        // lets the compiler drop the bounds check.
-        let Some(last) = table.len().checked_sub(1) else {
-            return nearest_span_general::<C, DEPTH>(self, pixels, depth, var, step, z, dz);
-        };
         let ((u, v), (du, dv)) = texel_steps(var, step);
         // The common square sizes with their masks as constants: the texel
         // is two bit-field extracts, an `or` and a load, and the loop keeps
         // everything in registers. (ARMv6-M, with no bit-field extract,
         // takes the variant below.)
         if cfg!(not(fixel_mul16)) {
-            square_tables!(table, lw, lh, C, |table, L| {
+            square_tables!(self.sampler, t.texels, C, |table, L| {
                 let texel = move |u: u32, v: u32| {
                     let i = ((v >> 16) & ((1 << L) - 1)) << L | ((u >> 16) & ((1 << L) - 1));
                     table.get(i as usize).copied().unwrap_or(t.fallback)
@@ -264,7 +264,7 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
                 return nearest_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
             });
         } else if cfg!(not(fixel_small)) {
-            square_tables!(table, lw, lh, C, |table, L| {
+            square_tables!(self.sampler, t.texels, C, |table, L| {
                 // u and v shifted left by 16 - L (exact modulo 2^32, as they
                 // step): a texel's column and row are their top L bits, two
                 // shifts each and no mask (which would take a register).
@@ -277,6 +277,15 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
                 return nearest_loop::<C, DEPTH>(pixels, depth, uv, duv, z, dz, texel);
             });
         }
+        let Some(Pow2 { table, lw, lh }) = self.sampler.pow2_repeat else {
+            return nearest_span_general::<C, DEPTH>(self, pixels, depth, var, step, z, dz);
+        };
+        // The table has 2^(lw + lh) texels, so the row and column masks
+        // together are `last`: masking with it again costs one `and` and
+        // lets the compiler drop the bounds check.
+        let Some(last) = table.len().checked_sub(1) else {
+            return nearest_span_general::<C, DEPTH>(self, pixels, depth, var, step, z, dz);
+        };
         let mw = (1u32 << lw) - 1;
         if lw + lh <= 16 {
             // `v` times the width (exact modulo 2^32): the low `lh` bits of
@@ -430,11 +439,20 @@ impl<C: Texel, F: Filter> Shader<2> for Filtered<'_, C, F> {
         // frees three registers of the loop (on ARMv6-M not in builds for
         // size: four more copies of the loop).
         if cfg!(any(not(fixel_mul16), not(fixel_small))) {
-            square_tables!(table, lw, lh, C, |table, L| {
-                const MW: u32 = (1 << L) - 1;
-                let texel = texel!(table, L, MW, MW << L, (1usize << (2 * L)) - 1);
-                return span_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
-            });
+            macro_rules! square_loop {
+                (|$t:ident, $l:ident|) => {{
+                    const MW: u32 = (1 << $l) - 1;
+                    let texel = texel!($t, $l, MW, MW << $l, (1usize << (2 * $l)) - 1);
+                    return span_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
+                }};
+            }
+            if cfg!(fixel_mul16) {
+                square_tables!(self.sampler, table, C, |table, L| {
+                    square_loop!(|table, L|)
+                });
+            } else {
+                square_tables!(sides lw, lh, table, C, |table, L| { square_loop!(|table, L|) });
+            }
         }
         let mw = (1u32 << lw) - 1;
         let rows = last as u32 & !mw;
