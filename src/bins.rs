@@ -304,7 +304,7 @@ fn band_range<V: VertexPath>(
     height: usize,
     band_rows: usize,
 ) -> Option<(usize, usize)> {
-    let idx = mesh.triangle(t)?.indices();
+    let idx = mesh.indices_of(t)?;
     let last = height.div_ceil(band_rows) - 1;
     // The set-up's own test, on the whole screen: the same rows it will walk.
     let vp = *stage.viewport();

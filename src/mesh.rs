@@ -149,6 +149,22 @@ impl<'a> Mesh<'a> {
         })
     }
 
+    /// The three vertex indices of triangle `i`, or `None` past the end
+    /// (the triangle loop's fetch: no [`MeshTriangle`] built for a
+    /// triangle that is culled).
+    #[inline(always)]
+    pub(crate) fn indices_of(&self, i: usize) -> Option<[u16; 3]> {
+        self.triangles.get(i).copied()
+    }
+
+    /// The corners at vertices `idx` ([`MeshTriangle::corners`]).
+    #[inline]
+    pub(crate) fn corners_of(&self, [a, b, c]: [u16; 3]) -> [Corner; 3] {
+        // (Written out: through `map` the compiler kept an out-of-line
+        // helper that builds every field, used or not.)
+        [self.corner(a), self.corner(b), self.corner(c)]
+    }
+
     /// All triangles in order.
     pub fn triangles(&self) -> impl Iterator<Item = MeshTriangle<'a>> + '_ {
         let mesh = *self;
@@ -208,13 +224,6 @@ impl<'a> MeshTriangle<'a> {
     /// The three corners.
     #[inline]
     pub fn corners(&self) -> [Corner; 3] {
-        // (Written out: through `map` the compiler kept an out-of-line
-        // helper that builds every field, used or not.)
-        let [a, b, c] = self.indices;
-        [
-            self.mesh.corner(a),
-            self.mesh.corner(b),
-            self.mesh.corner(c),
-        ]
+        self.mesh.corners_of(self.indices)
     }
 }

@@ -3,7 +3,6 @@
 
 use crate::clip::Polygon;
 use crate::formats::PerspWeight;
-use crate::mesh::MeshTriangle;
 use crate::mode::{AnyDepth, DepthMode, FloatVertices, Interpolation, VertexPath};
 use crate::setup::{Bounds, Cull, Skip, bounds_unchecked, setup_unchecked, weights};
 use crate::span::{Interp, raster};
@@ -279,15 +278,19 @@ where
     let band = band_of(fb);
     let mut stats = Stats::default();
     for ti in triangles {
-        let Some(t) = mesh.triangle(ti) else { continue };
+        let Some(idx) = mesh.indices_of(ti) else {
+            continue;
+        };
         stats.triangles += 1;
-        let [a, b, c] = match stage.corners(t.indices()) {
+        let [a, b, c] = match stage.corners(idx) {
             Corners::Outside => {
                 stats.clipped_away += 1;
                 continue;
             }
             Corners::Clip(codes) => {
-                clipped::<S, N, I, V, DEPTH>(fb, &stage, &t, codes, shader, opts, &mut stats);
+                clipped::<S, N, I, V, DEPTH>(
+                    fb, &stage, mesh, idx, codes, shader, opts, &mut stats,
+                );
                 continue;
             }
             Corners::Window(w) => w,
@@ -301,7 +304,7 @@ where
                     continue;
                 }
             };
-        let var = varyings(shader, &t);
+        let var = varyings(shader, mesh, idx);
         let (a, b, c) = (a.with(var[0]), b.with(var[1]), c.with(var[2]));
         piece::<S, N, I, V, DEPTH>(fb, [&a, &b, &c], bounds, shader, opts.interp, &mut stats);
     }
@@ -311,11 +314,15 @@ where
 /// The shader's varyings at the corners of `t`. Out of line: the corners
 /// (72 bytes) live on the stack only while the shader reads them.
 #[inline(never)]
-fn varyings<S: Shader<N>, const N: usize>(shader: &S, t: &MeshTriangle<'_>) -> [[i32; N]; 3] {
+fn varyings<S: Shader<N>, const N: usize>(
+    shader: &S,
+    mesh: &Mesh<'_>,
+    idx: [u16; 3],
+) -> [[i32; N]; 3] {
     if N == 0 {
         [[0; N]; 3]
     } else {
-        shader.triangle(&t.corners())
+        shader.triangle(&mesh.corners_of(idx))
     }
 }
 
@@ -324,17 +331,19 @@ fn varyings<S: Shader<N>, const N: usize>(shader: &S, t: &MeshTriangle<'_>) -> [
 /// (and its buffers off the main loop's stack frame): few triangles need it.
 #[cold]
 #[inline(never)]
+#[allow(clippy::too_many_arguments)]
 fn clipped<S: Shader<N>, const N: usize, I: Interpolation, V: VertexPath, const DEPTH: bool>(
     fb: &mut Framebuffer<'_, S::Color>,
     stage: &VertexStage<'_, '_, V>,
-    t: &MeshTriangle<'_>,
+    mesh: &Mesh<'_>,
+    idx: [u16; 3],
     codes: [u8; 3],
     shader: &S,
     opts: &DrawOptions<I, (), V>,
     stats: &mut Stats,
 ) {
     let mut poly = Polygon::new();
-    if !stage.clip(t.indices(), codes, varyings(shader, t), &mut poly) {
+    if !stage.clip(idx, codes, varyings(shader, mesh, idx), &mut poly) {
         stats.clipped_away += 1;
         return;
     }
