@@ -130,7 +130,11 @@ pub(crate) fn window(pos: &[f32; 4], vp: &Viewport) -> Option<WinVertex<0>> {
 pub(crate) fn float_weights(keys: [PerspKey; 3]) -> [PerspWeight; 3] {
     let inv_h = keys.map(f32::from_bits);
     let full = (1u32 << PERSP_BITS) as f32;
-    let m = inv_h[0].max(inv_h[1]).max(inv_h[2]);
+    // The largest as the largest bits: positive finite floats order as
+    // their bit patterns do ([`window`] makes no other key), so this is
+    // `f32::max`'s value without its library call (on the M4F too: no
+    // VMAXNM before ARMv8).
+    let m = f32::from_bits(keys[0].max(keys[1]).max(keys[2]));
     inv_h.map(|c| ((c / m) * full + 0.5).clamp(1.0, full) as u32)
 }
 
