@@ -12,7 +12,7 @@
 use crate::clip::Polygon;
 use crate::mode::{DepthMode, Interpolation, VertexPath};
 use crate::render::{DrawOptions, Stats, draw_triangles};
-use crate::setup::{Cull, bounds_unchecked};
+use crate::setup::{Cull, bounds_inline, bounds_unchecked};
 use crate::target::MAX_SCREEN;
 use crate::vertex::{CACHE, CacheView, Corners, VertexCache, VertexStage, fan};
 use crate::{Error, Framebuffer, Mat4, Mesh, Shader};
@@ -313,9 +313,14 @@ fn band_range<V: VertexPath>(
         Corners::Outside => return None,
         Corners::Clip(codes) => clipped_rows(stage, idx, codes, cull, screen)?,
         Corners::Window([a, b, c]) => {
-            bounds_unchecked([(a.x, a.y), (b.x, b.y), (c.x, c.y)], cull, &vp, screen)
-                .ok()?
-                .rows
+            // (Inlined as in the draw loop, but in builds for size.)
+            let p = [(a.x, a.y), (b.x, b.y), (c.x, c.y)];
+            let bounds = if cfg!(fixel_small) {
+                bounds_unchecked(p, cull, &vp, screen)
+            } else {
+                bounds_inline(p, cull, &vp, screen)
+            };
+            bounds.ok()?.rows
         }
     };
     Some((

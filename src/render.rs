@@ -4,7 +4,7 @@
 use crate::clip::Polygon;
 use crate::formats::PerspWeight;
 use crate::mode::{AnyDepth, DepthMode, FloatVertices, Interpolation, VertexPath};
-use crate::setup::{Bounds, Cull, Skip, bounds_unchecked, setup_unchecked, weights};
+use crate::setup::{Bounds, Cull, Skip, bounds_inline, bounds_unchecked, setup_unchecked, weights};
 use crate::span::{Interp, raster};
 use crate::vertex::{
     CACHE, CacheView, Corners, VertexCache, VertexStage, Viewport, WinVertex, fan,
@@ -296,14 +296,21 @@ where
             Corners::Window(w) => w,
         };
         // Skip culled, empty and off-band triangles before any varying is made.
-        let bounds =
-            match bounds_unchecked([(a.x, a.y), (b.x, b.y), (c.x, c.y)], opts.cull, &vp, band) {
-                Ok(bounds) => bounds,
-                Err(skip) => {
-                    stats.count(skip);
-                    continue;
-                }
-            };
+        // (Inlined: the test reads the corners where the vertex cache put
+        // them, M4 -0.9 insns/px; out of line in builds for size.)
+        let p = [(a.x, a.y), (b.x, b.y), (c.x, c.y)];
+        let bounds = if cfg!(fixel_small) {
+            bounds_unchecked(p, opts.cull, &vp, band)
+        } else {
+            bounds_inline(p, opts.cull, &vp, band)
+        };
+        let bounds = match bounds {
+            Ok(bounds) => bounds,
+            Err(skip) => {
+                stats.count(skip);
+                continue;
+            }
+        };
         let var = varyings(shader, mesh, idx);
         let (a, b, c) = (a.with(var[0]), b.with(var[1]), c.with(var[2]));
         piece::<S, N, I, V, DEPTH>(fb, [&a, &b, &c], bounds, shader, opts.interp, &mut stats);

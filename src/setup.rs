@@ -134,10 +134,22 @@ pub fn bounds(
 }
 
 /// [`bounds`] for positions the vertex stage made (within the subpixel
-/// range). Out of line: once per triangle, from the draw loop, the clipped
-/// path and binning.
+/// range). Out of line: once per triangle, from the clipped path and
+/// binning ([`bounds_inline`] in the draw loop).
 #[inline(never)]
 pub(crate) fn bounds_unchecked(
+    p: [(i32, i32); 3],
+    cull: Cull,
+    vp: &Viewport,
+    band: (i32, i32),
+) -> Result<Bounds, Skip> {
+    bounds_inline(p, cull, vp, band)
+}
+
+/// [`bounds_unchecked`] inlined: the draw loop's one call, where it reads
+/// the corners from where the vertex cache put them.
+#[inline(always)]
+pub(crate) fn bounds_inline(
     p: [(i32, i32); 3],
     cull: Cull,
     vp: &Viewport,
