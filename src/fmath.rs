@@ -184,8 +184,8 @@ fn shl_halves(m: u32, e: u32) -> i64 {
 }
 
 /// `floor(x * 2^frac)` as an `i64`, exactly, from the bits of `x` (no float
-/// operation, so no soft-float call on FPU-less cores); saturates past
-/// `i64`, NaN gives 0. `frac` at most 62.
+/// operation, so no soft-float call on FPU-less cores); saturates from
+/// `|x| 2^frac >= 2^62` on, NaN gives 0. `frac` at most 62.
 ///
 /// ```
 /// assert_eq!(fixel::fmath::floor_fixed(1.5, 4), 24);

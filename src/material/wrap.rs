@@ -146,8 +146,76 @@ impl Axis {
 }
 
 /// A coordinate in table units as 32.32 fixed point, rounded down (exact
-/// for `|x| < 2^31`; saturates past that, NaN is 0).
+/// for `|x| < 2^30`; saturates past that, NaN is 0): `floor_fixed(x, 32)`.
+/// Where floats are native (not on ARMv6-M), `|x| < 2^30` from exact
+/// float operations: the whole part by truncation, the fraction `|x| -
+/// whole` (exact: `whole <= |x| < 2 whole`, or `whole = 0`) times 2^32,
+/// truncated; a negative `x` is the magnitude negated, one less where it
+/// has bits below 2^-32 (a test compares the two on every `f32` of
+/// exponent 96 to 157 and on random bits).
 #[inline(never)]
 pub(crate) fn to_q32(x: f32) -> i64 {
-    crate::fmath::floor_fixed(x, 32)
+    let y = x.abs();
+    if cfg!(fixel_mul16) || !(y < 1_073_741_824.0) {
+        return crate::fmath::floor_fixed(x, 32);
+    }
+    let whole = y as u32;
+    let f = (y - whole as f32) * 4_294_967_296.0;
+    let frac = f as u32;
+    let mag = ((u64::from(whole) << 32) | u64::from(frac)) as i64;
+    if x < 0.0 {
+        // (If f is not whole it is under 2^23, so frac converts exactly.)
+        -mag - i64::from(f != frac as f32)
+    } else {
+        mag
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use super::to_q32;
+    use crate::fmath::floor_fixed;
+
+    #[test]
+    fn to_q32_is_floor_fixed() {
+        let mut r = crate::tests::Rng(0x7051_3200);
+        // Every f32 of biased exponent 96..=157 (|x| from 2^-31 to 2^31,
+        // past the saturation at 2^30,
+        // both signs) with a 1-in-64 stride through the mantissas, and
+        // the ends of every exponent.
+        let mut bits: std::vec::Vec<u32> = (96u32..=157)
+            .flat_map(|e| {
+                (0..1u32 << 17)
+                    .map(move |m| (e << 23) | (m << 6) | (m % 64))
+                    .chain([e << 23, (e << 23) | 0x7F_FFFF])
+            })
+            .flat_map(|b| [b, b | 1 << 31])
+            .collect();
+        bits.extend((0..1_000_000).map(|_| r.next() as u32));
+        bits.extend([
+            0,
+            1 << 31,
+            1,
+            (1 << 31) | 1,
+            0x7F80_0000,
+            0xFF80_0000,
+            0x7FC0_0000,
+        ]);
+        for b in bits {
+            let x = f32::from_bits(b);
+            assert_eq!(to_q32(x), floor_fixed(x, 32), "{x:e} ({b:#x})");
+        }
+    }
+
+    /// Every `f32` (about a minute in release: `cargo test --release -p
+    /// fixel --lib to_q32 -- --ignored`).
+    #[test]
+    #[ignore]
+    fn to_q32_is_floor_fixed_for_every_f32() {
+        for b in 0..=u32::MAX {
+            let x = f32::from_bits(b);
+            assert_eq!(to_q32(x), floor_fixed(x, 32), "{x:e} ({b:#x})");
+        }
+    }
 }
