@@ -318,8 +318,8 @@ where
     stats
 }
 
-/// The shader's varyings at the corners of `t`. Out of line: the corners
-/// (72 bytes) live on the stack only while the shader reads them.
+/// The shader's varyings at the corners `idx` of `mesh`. Out of line: the
+/// corners (72 bytes) live on the stack only while the shader reads them.
 #[inline(never)]
 fn varyings<S: Shader<N>, const N: usize>(
     shader: &S,
