@@ -674,19 +674,57 @@ impl<const N: usize> Triangle<N> {
     /// ([`knot_weights`]), clamped to the corners' range.
     #[inline(always)]
     pub fn mix(&self, [l1, l2]: [Bary; 2]) -> [i32; N] {
+        // Inside the attribute triangle (both weights and one less their
+        // sum at least 0: `l1 + l2` in `u32`, as both are then under
+        // 2^31), the sum below is a convex combination of 0 and the
+        // corners' differences times 2^30, so its floor lies between the
+        // corners' values and the clamp cannot act: skipped, the same
+        // value (a test compares the two). Not on ARMv6-M, where the test
+        // costs more than the clamp (measured: bilinear per pixel 636.1 ->
+        // 640.8 insns/px with it; the M4's 237.2 -> 226.3).
+        if !cfg!(fixel_mul16)
+            && (l1 | l2) >= 0
+            && (l1 as u32).wrapping_add(l2 as u32) <= 1 << BARY_BITS
+        {
+            return self.mix_inside([l1, l2]);
+        }
+        self.mix_clamped([l1, l2])
+    }
+
+    /// [`mix`](Self::mix) for weights inside the attribute triangle: no
+    /// clamp.
+    #[inline(always)]
+    fn mix_inside(&self, [l1, l2]: [Bary; 2]) -> [i32; N] {
         let mut var = self.var0;
         for k in 0..N {
-            let d = [self.dvar[0][k], self.dvar[1][k]];
-            // sum_k l_k (a_k - a_0) / 2^30: each product under 2^61 in
-            // magnitude (|l_k| <= 2^30 and |a_k - a_0| < 2^31 on the
-            // triangle; beyond it the sum wraps and is clamped below).
-            // On ARMv6-M, for differences under 2^15, the same value from
-            // half the 32-bit products.
-            let q = if cfg!(fixel_mul16) && self.short {
-                mix_short([l1, l2], d)
-            } else {
-                shr_low32_short(mul_ii(l1, d[0]).wrapping_add(mul_ii(l2, d[1])), 30)
-            };
+            var[k] = self.var0[k].wrapping_add(self.weighted(k, [l1, l2]));
+        }
+        var
+    }
+
+    /// `floor(sum_j l_j (a_j - a_0) / 2^30)` for varying `k`.
+    #[inline(always)]
+    fn weighted(&self, k: usize, [l1, l2]: [Bary; 2]) -> i32 {
+        let d = [self.dvar[0][k], self.dvar[1][k]];
+        // sum_k l_k (a_k - a_0) / 2^30: each product under 2^61 in
+        // magnitude (|l_k| <= 2^30 and |a_k - a_0| < 2^31 on the
+        // triangle; beyond it the sum wraps and is clamped by the caller).
+        // On ARMv6-M, for differences under 2^15, the same value from
+        // half the 32-bit products.
+        if cfg!(fixel_mul16) && self.short {
+            mix_short([l1, l2], d)
+        } else {
+            shr_low32_short(mul_ii(l1, d[0]).wrapping_add(mul_ii(l2, d[1])), 30)
+        }
+    }
+
+    /// [`mix`](Self::mix) with the clamp to the corners' range: for any
+    /// weights.
+    #[inline(always)]
+    pub(crate) fn mix_clamped(&self, [l1, l2]: [Bary; 2]) -> [i32; N] {
+        let mut var = self.var0;
+        for k in 0..N {
+            let q = self.weighted(k, [l1, l2]);
             // The clamp to the corners' range only acts beyond the
             // triangle's unsnapped edges (pixels the snap adds); max and
             // min rather than `clamp`, which has a panic path.

@@ -538,3 +538,69 @@ fn knot_shortcut_equals_the_counted_shift() {
     }
     assert!(shortcut > 50_000, "{shortcut} of {tried} took the shortcut");
 }
+
+/// `Triangle::mix` skips the clamp for weights inside the attribute
+/// triangle: it must give the clamped value for every weight, on
+/// triangles with any varyings, including corners that differ by 2^31 or
+/// more (whose differences saturate) and weights on and just past the
+/// triangle's edges.
+#[test]
+fn mix_without_the_clamp_inside_is_the_clamped_mix() {
+    use crate::setup::setup;
+    use crate::vertex::{Viewport, WinVertex};
+    let vp = Viewport::new(64, 64);
+    let v = |x: i32, y: i32, var: [i32; 2]| WinVertex {
+        x: x << 8,
+        y: y << 8,
+        fx: x << 16,
+        fy: y << 16,
+        z: 0,
+        persp: 1.0f32.to_bits(),
+        var,
+    };
+    let mut rng = Rng(0x00c1_a3b0_2026);
+    let one = 1i32 << 30;
+    let (mut inside, mut clamped) = (0u32, 0u32);
+    for t in 0..400 {
+        let mut var = || match t % 4 {
+            0 => rng.next() as i32,
+            1 => (rng.next() as i32) >> 12,
+            2 => [i32::MIN, i32::MAX, i32::MIN + 1, i32::MAX - 1][rng.next() as usize % 4],
+            _ => (rng.next() as i32) >> 24,
+        };
+        let vs = [
+            v(3, 2, [var(), var()]),
+            v(60, 9, [var(), var()]),
+            v(20, 61, [var(), var()]),
+        ];
+        let tri = setup([&vs[0], &vs[1], &vs[2]], Cull::None, true, &vp, (0, 63)).unwrap();
+        for i in 0..2_000 {
+            let mut r = || rng.next() as i32;
+            let near = |x: i32, r: i32| x.wrapping_add(r >> 28);
+            let l = match i % 6 {
+                // Inside, by construction.
+                0 => {
+                    let a = (r() as u32 >> 2) as i32;
+                    [a, ((r() as u32) % (one - a + 1) as u32) as i32]
+                }
+                // On and about the edges: l1 = 0, l2 = 0, l1 + l2 = 2^30.
+                1 => [near(0, r()), (r() as u32 >> 2) as i32],
+                2 => [(r() as u32 >> 2) as i32, near(0, r())],
+                3 => {
+                    let a = (r() as u32 >> 2) as i32;
+                    [a, near(one - a, r())]
+                }
+                4 => [near(one, r()), near(0, r())],
+                _ => [r(), r()],
+            };
+            let (fast, slow) = (tri.mix(l), tri.mix_clamped(l));
+            assert_eq!(fast, slow, "weights {l:?}, triangle {t}");
+            if (l[0] | l[1]) >= 0 && (l[0] as u32).wrapping_add(l[1] as u32) <= 1 << 30 {
+                inside += 1;
+            } else {
+                clamped += 1;
+            }
+        }
+    }
+    assert!(inside > 200_000 && clamped > 200_000, "{inside} inside, {clamped} outside");
+}
