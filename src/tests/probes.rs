@@ -602,5 +602,8 @@ fn mix_without_the_clamp_inside_is_the_clamped_mix() {
             }
         }
     }
-    assert!(inside > 200_000 && clamped > 200_000, "{inside} inside, {clamped} outside");
+    assert!(
+        inside > 200_000 && clamped > 200_000,
+        "{inside} inside, {clamped} outside"
+    );
 }
