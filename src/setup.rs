@@ -719,8 +719,10 @@ impl<const N: usize> Triangle<N> {
     }
 
     /// [`mix`](Self::mix) with the clamp to the corners' range: for any
-    /// weights.
-    #[inline(always)]
+    /// weights. Out of line where `mix` tests the weights first (few
+    /// pixels lie outside the attribute triangle).
+    #[cfg_attr(not(fixel_mul16), inline(never), cold)]
+    #[cfg_attr(fixel_mul16, inline(always))]
     pub(crate) fn mix_clamped(&self, [l1, l2]: [Bary; 2]) -> [i32; N] {
         let mut var = self.var0;
         for k in 0..N {
