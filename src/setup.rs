@@ -602,11 +602,17 @@ pub fn knot_weights(den: u32, p1: i32, p2: i32) -> [Bary; 2] {
     // 2^61 / (4 den) = 2^59 / den, in (2^29, 2^30] (within 3 units).
     let r = (recip_knot(den << 2) >> 2) as i32;
     // The weights P_k / Q in 2.30: p_k r / 2^29 (|p_k r| < 2^60 on the
-    // triangle).
-    [
-        shr_low32_short(mul_ii(p1, r), 29),
-        shr_low32_short(mul_ii(p2, r), 29),
-    ]
+    // triangle). (The constant 64-bit shift where products are native:
+    // LLVM builds `shr_low32_short`'s halves with two instructions more
+    // there; on ARMv6-M the halves are shorter.)
+    let w = |p: i32| {
+        if cfg!(fixel_mul16) {
+            shr_low32_short(mul_ii(p, r), 29)
+        } else {
+            (mul_ii(p, r) >> 29) as i32
+        }
+    };
+    [w(p1), w(p2)]
 }
 
 impl<const N: usize> Triangle<N> {
