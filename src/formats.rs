@@ -129,6 +129,20 @@ const RECIP_SEED: [u32; 128] = {
     t
 };
 
+/// [`RECIP_SEED`] over 2^15, the 16-bit seed of [`recip_knot`]'s first
+/// step, so that the knot loads it without a shift (256 bytes).
+const RECIP_SEED16: [u16; 128] = {
+    let mut t = [0u16; 128];
+    let mut i = 0;
+    while i < 128 {
+        // (Every entry under 2^31: the narrowing keeps every bit.)
+        assert!(RECIP_SEED[i] >> 15 <= u16::MAX as u32);
+        t[i] = (RECIP_SEED[i] >> 15) as u16;
+        i += 1;
+    }
+    t
+};
+
 /// `floor(2^63 / x)`-ish for `x` in `[2^31, 2^32)`: a 7-bit table seed and
 /// two Newton steps in integer arithmetic, so no divide instruction is used.
 /// The result is within 4 units of the exact quotient (which lies in
@@ -178,9 +192,16 @@ fn newton(x: u32, y: u32) -> u32 {
 pub fn recip_knot(x: u32) -> u32 {
     let x = x | 0x8000_0000;
     // y0 ~ 2^62 / x in 2.30, within the seed's 2^-8.
-    let y0 = RECIP_SEED[((x >> 24) & 0x7f) as usize];
-    // The first step on 16-bit halves: x y0 ~ 2^31, e ~ (2 - x y0) 2^15.
-    let (x16, y16) = (x >> 16, y0 >> 15);
+    // The first step on 16-bit halves: x y0 ~ 2^31, e ~ (2 - x y0) 2^15
+    // (y0's top bits from a table of their own, but on ARMv6-M, where
+    // LLVM then spilled more: per pixel 511.1 -> 515.4 insns/px).
+    let i = ((x >> 24) & 0x7f) as usize;
+    let y16 = if cfg!(fixel_mul16) {
+        RECIP_SEED[i] >> 15
+    } else {
+        u32::from(RECIP_SEED16[i])
+    };
+    let x16 = x >> 16;
     let e16 = 0u32.wrapping_sub(x16.wrapping_mul(y16)) >> 16;
     let y1 = y16.wrapping_mul(e16);
     // The second in 32 bits, as recip_norm's.
