@@ -680,17 +680,18 @@ impl<const N: usize> Triangle<N> {
     /// ([`knot_weights`]), clamped to the corners' range.
     #[inline(always)]
     pub fn mix(&self, [l1, l2]: [Bary; 2]) -> [i32; N] {
-        // Inside the attribute triangle (both weights and one less their
-        // sum at least 0: `l1 + l2` in `u32`, as both are then under
-        // 2^31), the sum below is a convex combination of 0 and the
-        // corners' differences times 2^30, so its floor lies between the
-        // corners' values and the clamp cannot act: skipped, the same
-        // value (a test compares the two). Not on ARMv6-M, where the test
+        // Inside the attribute triangle (both weights at least 0 and their
+        // sum under 1: `l1 + l2` in `u32`, as both are then under 2^31;
+        // under rather than at most 1, so the bound is an immediate on the
+        // M4), the sum below is a convex combination of 0 and the corners'
+        // differences times 2^30, so its floor lies between the corners'
+        // values and the clamp cannot act: skipped, the same value (a test
+        // compares the two). Not on ARMv6-M, where the test
         // costs more than the clamp (measured: bilinear per pixel 636.1 ->
         // 640.8 insns/px with it; the M4's 237.2 -> 226.3).
         if !cfg!(fixel_mul16)
             && (l1 | l2) >= 0
-            && (l1 as u32).wrapping_add(l2 as u32) <= 1 << BARY_BITS
+            && (l1 as u32).wrapping_add(l2 as u32) < 1 << BARY_BITS
         {
             return self.mix_inside([l1, l2]);
         }

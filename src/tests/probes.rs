@@ -595,7 +595,7 @@ fn mix_without_the_clamp_inside_is_the_clamped_mix() {
             };
             let (fast, slow) = (tri.mix(l), tri.mix_clamped(l));
             assert_eq!(fast, slow, "weights {l:?}, triangle {t}");
-            if (l[0] | l[1]) >= 0 && (l[0] as u32).wrapping_add(l[1] as u32) <= 1 << 30 {
+            if (l[0] | l[1]) >= 0 && (l[0] as u32).wrapping_add(l[1] as u32) < 1 << 30 {
                 inside += 1;
             } else {
                 clamped += 1;
