@@ -190,6 +190,22 @@ fn newton(x: u32, y: u32) -> u32 {
 /// ```
 #[inline(always)]
 pub fn recip_knot(x: u32) -> u32 {
+    ((recip_knot_product(x) >> 30) as u32) << 1
+}
+
+/// [`recip_knot`]`(x) >> 2`, as the knots take it: the same value, from
+/// the last product shifted by 31 (under 2^61, as the last step's result
+/// is under 2^31: [`newton`]), so no mask is left to clear the bits the
+/// shifts pass over (`every_reciprocal` compares the two at every `x`).
+#[inline(always)]
+pub(crate) fn recip_knot_quarter(x: u32) -> u32 {
+    (recip_knot_product(x) >> 31) as u32
+}
+
+/// [`recip_knot`]'s last step before its shift: `y1 (2 - x y1)` in 2.60,
+/// `y1` the first step's result.
+#[inline(always)]
+fn recip_knot_product(x: u32) -> u64 {
     let x = x | 0x8000_0000;
     // y0 ~ 2^62 / x in 2.30, within the seed's 2^-8.
     // The first step on 16-bit halves: x y0 ~ 2^31, e ~ (2 - x y0) 2^15
@@ -204,8 +220,9 @@ pub fn recip_knot(x: u32) -> u32 {
     let x16 = x >> 16;
     let e16 = 0u32.wrapping_sub(x16.wrapping_mul(y16)) >> 16;
     let y1 = y16.wrapping_mul(e16);
-    // The second in 32 bits, as recip_norm's.
-    newton(x, y1) << 1
+    // The second in 32 bits, as recip_norm's ([`newton`] before its shift).
+    let xy = (mul_uu(x, y1) >> 32) as u32;
+    mul_uu(y1, (1u32 << 31).wrapping_sub(xy))
 }
 
 /// `a * b`, exact: one `smull` where the core has a 32 x 32 -> 64-bit
@@ -779,6 +796,7 @@ mod tests {
             let exact = (1u64 << 63) / u64::from(x);
             assert!(u64::from(recip_norm(x)).abs_diff(exact) <= 4, "{x:#x}");
             assert!(u64::from(recip_knot(x)).abs_diff(exact) <= 11, "{x:#x}");
+            assert_eq!(recip_knot_quarter(x), recip_knot(x) >> 2, "{x:#x}");
         }
     }
 

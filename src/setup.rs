@@ -19,7 +19,8 @@
 use crate::formats::{
     ATTR_BITS, ATTR_ONE, BARY_BITS, Bary, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS,
     PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz64, mix_short, mul_ii, mul_iu,
-    mul_wrapping, mul_wrapping_short, recip_knot, sar64, shl64, shr_low32_short,
+    mul_wrapping, mul_wrapping_short, recip_knot, recip_knot_quarter, sar64, shl64,
+    shr_low32_short,
 };
 use crate::mode::{FloatVertices, VertexPath};
 use crate::vertex::{Viewport, WinVertex};
@@ -600,7 +601,14 @@ pub fn shifted(p: &Planes) -> (u32, i32, i32) {
 #[inline(always)]
 pub fn knot_weights(den: u32, p1: i32, p2: i32) -> [Bary; 2] {
     // 2^61 / (4 den) = 2^59 / den, in (2^29, 2^30] (within 3 units).
-    let r = (recip_knot(den << 2) >> 2) as i32;
+    // (The same value both ways: on ARMv6-M the shifts of the 64-bit
+    // product are longer than the mask they save, 511.1 -> 517.8 insns/px
+    // per pixel.)
+    let r = if cfg!(fixel_mul16) {
+        (recip_knot(den << 2) >> 2) as i32
+    } else {
+        recip_knot_quarter(den << 2) as i32
+    };
     // The weights P_k / Q in 2.30: p_k r / 2^29 (|p_k r| < 2^60 on the
     // triangle). (The constant 64-bit shift where products are native:
     // LLVM builds `shr_low32_short`'s halves with two instructions more
