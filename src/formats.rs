@@ -190,23 +190,24 @@ fn newton(x: u32, y: u32) -> u32 {
 /// ```
 #[inline(always)]
 pub fn recip_knot(x: u32) -> u32 {
-    ((recip_knot_product(x) >> 30) as u32) << 1
+    ((recip_knot_product(x | 0x8000_0000) >> 30) as u32) << 1
 }
 
 /// [`recip_knot`]`(x) >> 2`, as the knots take it: the same value, from
 /// the last product shifted by 31 (under 2^61, as the last step's result
 /// is under 2^31: [`newton`]), so no mask is left to clear the bits the
 /// shifts pass over (`every_reciprocal` compares the two at every `x`).
+/// For `x` in `[2^31, 2^32)`, as a knot's `4 den` is (bit 29 of `den` set,
+/// bit 30 clear): the top bit is not forced, one instruction less.
 #[inline(always)]
 pub(crate) fn recip_knot_quarter(x: u32) -> u32 {
     (recip_knot_product(x) >> 31) as u32
 }
 
 /// [`recip_knot`]'s last step before its shift: `y1 (2 - x y1)` in 2.60,
-/// `y1` the first step's result.
+/// `y1` the first step's result, for `x` in `[2^31, 2^32)`.
 #[inline(always)]
 fn recip_knot_product(x: u32) -> u64 {
-    let x = x | 0x8000_0000;
     // y0 ~ 2^62 / x in 2.30, within the seed's 2^-8.
     // The first step on 16-bit halves: x y0 ~ 2^31, e ~ (2 - x y0) 2^15
     // (y0's top bits from a table of their own, but on ARMv6-M, where
