@@ -310,6 +310,9 @@ const Z_PLANE_BITS: u32 = ATTR_BITS;
 pub struct Triangle<const N: usize> {
     /// Edge functions; edge `k` is opposite corner `k`.
     pub edges: [Edge; 3],
+    /// The corners' snapped heights (subpixels), for the row walk's choice
+    /// of bounds.
+    pub(crate) ys: [i32; 3],
     /// First and last pixel row of the bounding box, inside the screen.
     pub rows: (i32, i32),
     /// First and last pixel column of the bounding box, inside the screen.
@@ -526,6 +529,7 @@ pub(crate) fn setup_unchecked<const N: usize>(
     };
     Triangle {
         edges,
+        ys: [v0.y, v1.y, v2.y],
         rows,
         cols,
         planes,

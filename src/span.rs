@@ -11,7 +11,9 @@
 //! Every value depends only on the pixel and the triangle, never on where a
 //! band starts, so bands put together equal the full frame bit for bit.
 
-use crate::formats::{DEPTH_FINE_BITS, DepthFine, Step, mul_iu, mul_wrapping_short};
+use crate::formats::{
+    DEPTH_FINE_BITS, DepthFine, SUBPIXEL_BITS, SUBPIXEL_ONE, Step, mul_iu, mul_wrapping_short,
+};
 use crate::mode::Interpolation;
 use crate::setup::{
     BaryFn, Edge, Planes, Sample, Triangle, knot_shift, knot_weights, planes_add, shifted, z_of,
@@ -311,8 +313,8 @@ impl ColBounds {
     fn new(edges: &[Edge; 3]) -> ColBounds {
         // The edges' changes per pixel sum to 0 (their rises around the
         // triangle), so a triangle with a slanted edge has a left and a
-        // right one; with none, every edge is horizontal and all three
-        // bounds are fixed (see `at`).
+        // right one; with none, every edge is horizontal and no bound
+        // binds ([`walk_rows`]).
         let l = (0..3).find(|&k| edges[k].a > 0).unwrap_or(0);
         let r = (0..3).find(|&k| edges[k].a < 0).unwrap_or(1);
         let x = 3usize.wrapping_sub(l).wrapping_sub(r);
@@ -322,22 +324,6 @@ impl ColBounds {
             order,
             third_left: edges[order[2]].a >= 0,
         }
-    }
-
-    /// The three bounds at row `py`.
-    fn at(&self, edges: &[Edge; 3], py: i32) -> [ColDda; 3] {
-        // (Under 3 as the compiler sees it: no bounds check, no panic path.)
-        let [l, r, x] = self.order.map(|k| k.min(2));
-        let right = if edges[r].a < 0 {
-            ColDda::new(&edges[r], py)
-        } else {
-            ColDda::fixed(FAR as i32)
-        };
-        [
-            ColDda::new(&edges[l], py),
-            right,
-            ColDda::new(&edges[x], py),
-        ]
     }
 }
 
@@ -378,55 +364,129 @@ fn row_range<const N: usize>(tri: &Triangle<N>, y_first: i32, y_last: i32) -> Op
     (ya <= yb).then_some((ya, yb))
 }
 
+/// A column bound in 32 bits ([`ColDda`]) with the last row it holds for:
+/// over the rows from its first to `until` it moves by at most
+/// `2^CHUNK_BITS`, so a quotient clamped to [`FAR`] stays off the screen
+/// on the same side (one chunk of the screen's rows unless the edge is
+/// nearly horizontal).
+#[derive(Debug, Clone, Copy)]
+struct Held {
+    d: ColDda,
+    until: i32,
+}
+
+impl Held {
+    /// The bound of edge `e` from row `py`.
+    fn new(e: &Edge, py: i32) -> Held {
+        let d = ColDda::new(e, py);
+        // Each row moves it by at most |step_q| + 1 < 2^k, so 2^(29 - k)
+        // rows move it by at most 2^29 (a shift, not a divide: ARMv6-M
+        // has none).
+        let fast = d.step_q.unsigned_abs();
+        let rows = if fast < 1 << (CHUNK_BITS - 16) {
+            1 << 16 // (the screen's rows and more: no bit count needed)
+        } else {
+            let k = 64 - (u64::from(fast) + 1).leading_zeros();
+            1i32 << CHUNK_BITS.saturating_sub(k)
+        };
+        Held {
+            d,
+            until: py.saturating_add(rows - 1),
+        }
+    }
+}
+
 /// Calls `row(py, x_first, x_last)` for each row `py` of `range` (from
 /// [`row_range`]) in order, `x_first > x_last` on a row with no covered
-/// pixel: the same columns as [`rows`], from three bounds in 32 bits.
-/// The rows are walked in chunks over which no bound moves by more than
-/// `2^CHUNK_BITS` (one chunk unless an edge is nearly horizontal); each
-/// chunk starts its bounds exactly, with the 64-bit division of [`rows`].
+/// pixel: the same columns as [`rows`], in 32 bits, from two bounds per
+/// row. Of the two edges on one side (a left and a right edge and a
+/// third), one binds on each row: above the corner they share (the middle
+/// one in height) the edge from the top corner, below it the edge to the
+/// bottom one. The other, extended past the corner, lies outside the
+/// triangle, so its bound is looser or the same (the same where the two
+/// cross a row at one point: edges on one side have the same top-left
+/// bias, all 0 on the left and -1 on the right), and the row through the
+/// corner may take either. Each bound is started exactly, with the 64-bit
+/// division of [`rows`], and again wherever it has held for its chunk of
+/// rows ([`Held`]); the other side's bound carries on from the rows above
+/// the corner to the rest.
 #[inline(always)]
 fn walk_rows<const N: usize>(
     tri: &Triangle<N>,
     (ya, yb): (i32, i32),
     mut row: impl FnMut(i32, i32, i32),
 ) {
+    let e = &tri.edges;
+    let cb = ColBounds::new(e);
+    // (Under 3 as the compiler sees it: no bounds check, no panic path.)
+    let [l, r, x] = cb.order.map(|k| k.min(2));
+    // The edges bounding the rows from the first, and where the side with
+    // two edges passes from one to the other: the first row whose centre
+    // is not above their corner, and the edge below it. (A horizontal
+    // third edge bounds no column: `row_range` applied it.)
+    let (mut el, mut er) = (l, r);
+    let (mut turn, mut below) = (yb.saturating_add(1), x);
+    if e[x].a != 0 {
+        // The side with two edges (x and s), and the corner m they share
+        // (edge k is opposite corner k): edge x runs from corner m to
+        // corner s, edge s from m to x.
+        let s = if cb.third_left { l } else { r };
+        let m = 3usize.wrapping_sub(x).wrapping_sub(s).min(2);
+        let (a, b) = if tri.ys[s] < tri.ys[m] {
+            (x, s)
+        } else {
+            (s, x)
+        };
+        // (On a row through the corner either bound serves.)
+        let y1 = (tri.ys[m] - SUBPIXEL_ONE / 2 + SUBPIXEL_ONE - 1) >> SUBPIXEL_BITS;
+        let k = if ya < y1 { a } else { b };
+        if cb.third_left {
+            el = k;
+        } else {
+            er = k;
+        }
+        (turn, below) = (if ya < y1 { y1 } else { turn }, b);
+    }
     let (c0, c1) = tri.cols;
-    let cb = ColBounds::new(&tri.edges);
-    let mut d = cb.at(&tri.edges, ya);
-    // Rows per chunk: each bound moves by at most |step_q| + 1 < 2^k per
-    // row, so 2^(29 - k) rows move it by at most 2^29 (a shift,
-    // not a divide: ARMv6-M has none).
-    let fastest = d.iter().fold(0, |m, d| m.max(d.step_q.unsigned_abs()));
-    let rows_per_chunk = if fastest < 1 << (CHUNK_BITS - 16) {
-        1 << 16 // (the screen's rows and more: no bit count needed)
-    } else {
-        let k = 64 - (u64::from(fastest) + 1).leading_zeros();
-        1i32 << CHUNK_BITS.saturating_sub(k)
+    // A bound's edge has a > 0 on the left and a < 0 on the right except
+    // on degenerate triangles, which never reach here (their bounds then
+    // bind nothing: `ColDda::new` of a horizontal edge is fixed). Each
+    // bound is started in one place, on its first row and wherever its
+    // chunk ends or its edge changes (two copies of the division, not five).
+    let mut dl = Held {
+        d: ColDda::fixed(0),
+        until: ya.saturating_sub(1),
     };
-    let mut start = ya;
+    let mut dr = dl;
+    let mut py = ya;
     loop {
-        let end = yb.min(start.saturating_add(rows_per_chunk - 1));
-        // (A plain loop: `start..=end` keeps an extra exhausted flag.)
-        let mut py = start;
-        while py <= end {
-            let mut lo = c0.max(d[0].q);
-            let mut hi = c1.min(d[1].q);
+        if py == turn {
+            // Below the corner: the side's other edge, started here.
             if cb.third_left {
-                lo = lo.max(d[2].q);
+                (el, dl.until) = (below, py - 1);
             } else {
-                hi = hi.min(d[2].q);
+                (er, dr.until) = (below, py - 1);
             }
-            for d in &mut d {
-                d.advance();
-            }
+            turn = yb.saturating_add(1);
+        }
+        if py > dl.until {
+            dl = Held::new(&e[el], py);
+        }
+        if py > dr.until {
+            dr = Held::new(&e[er], py);
+        }
+        let end = yb.min(turn - 1).min(dl.until).min(dr.until);
+        while py <= end {
+            let lo = c0.max(dl.d.q);
+            let hi = c1.min(dr.d.q);
+            dl.d.advance();
+            dr.d.advance();
             row(py, lo, hi);
             py += 1;
         }
-        if end >= yb {
+        if py > yb {
             break;
         }
-        start = end + 1;
-        d = cb.at(&tri.edges, start);
     }
 }
 

@@ -314,7 +314,7 @@ fn row_walk_in_32_bits_equals_the_64_bit_reference() {
         var: [0i32; 0],
     };
     let lim = i64::from(SUBPIXEL_LIMIT) - 1;
-    let (mut tested, mut chunked, mut flat) = (0, 0, 0);
+    let (mut tested, mut chunked, mut flat, mut through) = (0, 0, 0, 0);
     for i in 0..20_000 {
         let mut r = |span: i64| ((rng.next() % (2 * span as u64 + 1)) as i64 - span) as i32;
         let scale = [lim, 1 << 20, 1 << 13][i % 3];
@@ -330,6 +330,12 @@ fn row_walk_in_32_bits_equals_the_64_bit_reference() {
             1 => c[1].1 = c[0].1,
             // An exactly vertical edge.
             2 => c[2].0 = c[1].0,
+            // A corner on a pixel's centre: the row walk's two bounds of
+            // the middle corner's side meet there, on a pixel.
+            3 => {
+                let k = (i / 5) % 3;
+                c[k] = ((c[k].0 >> 8 << 8) + 128, (c[k].1 >> 8 << 8) + 128);
+            }
             _ => {}
         }
         let c = c.map(|(x, y)| {
@@ -357,11 +363,22 @@ fn row_walk_in_32_bits_equals_the_64_bit_reference() {
         });
         chunked += usize::from(fast);
         flat += usize::from(tri.edges.iter().any(|e| e.a == 0));
+        // The middle corner on a pixel's centre, inside the screen.
+        let mut by_y = c;
+        by_y.sort_by_key(|&(_, y)| y);
+        let (mx, my) = by_y[1];
+        through += usize::from(
+            by_y[0].1 < my
+                && my < by_y[2].1
+                && (mx - 128) % 256 == 0
+                && (my - 128) % 256 == 0
+                && (0..h as i32 * 256).contains(&my),
+        );
     }
     // The cases the test claims to cover were drawn.
     assert!(
-        tested > 5_000 && chunked > 100 && flat > 500,
-        "{tested} {chunked} {flat}"
+        tested > 5_000 && chunked > 100 && flat > 500 && through > 100,
+        "{tested} {chunked} {flat} {through}"
     );
 }
 
