@@ -448,11 +448,11 @@ fn walk_rows<const N: usize>(
         (turn, below) = (if ya < y1 { y1 } else { turn }, b);
     }
     let (c0, c1) = tri.cols;
-    // A bound's edge has a > 0 on the left and a < 0 on the right except
-    // on degenerate triangles, which never reach here (their bounds then
-    // bind nothing: `ColDda::new` of a horizontal edge is fixed). Each
-    // bound is started in one place, on its first row and wherever its
-    // chunk ends or its edge changes (two copies of the division, not five).
+    // A bound's edge has a > 0 on the left and a < 0 on the right: a
+    // triangle with an area has both (the edges' a sum to 0 and are not
+    // all 0), and one without never reaches here. Each bound is started in
+    // one place, on its first row and wherever its chunk ends or its edge
+    // changes (two copies of the division, not five).
     let mut dl = Held {
         d: ColDda::fixed(0),
         until: ya.saturating_sub(1),

@@ -208,10 +208,10 @@ mod tests {
         }
     }
 
-    /// Every `f32` (about a minute in release: `cargo test --release -p
-    /// fixel --lib to_q32 -- --ignored`).
+    /// Every `f32` (about 30 s in release: `cargo test --release -p fixel
+    /// --lib -- --ignored to_q32`; CI runs it).
     #[test]
-    #[ignore]
+    #[ignore = "2^32 inputs: run in release (CI does)"]
     fn to_q32_is_floor_fixed_for_every_f32() {
         for b in 0..=u32::MAX {
             let x = f32::from_bits(b);
