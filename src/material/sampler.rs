@@ -47,10 +47,31 @@ pub struct Sampler<'a, C> {
     /// sampler is made; the per-pixel code then masks and shifts instead of
     /// dispatching on the wrap mode.
     pub(super) pow2_repeat: Option<Pow2<'a, C>>,
-    /// For a square power-of-two repeat of 32 to 256 texels a side, log2
-    /// of the side (5 to 8), else 0: the fast paths' one test of the table
-    /// kind ([`square_tables!`](super::textured)), decided here.
-    pub(super) square: u32,
+    /// For a square power-of-two repeat of 32 to 256 texels a side, its
+    /// table as an array of that size: the fast paths' one test of the
+    /// table kind ([`square_tables!`](super::textured)), decided here.
+    pub(super) square: Square<'a, C>,
+    /// The same as a number: log2 of the side (5 to 8), else 0. (For the
+    /// ARMv6-M filtered span loop, whose registers LLVM allocates better
+    /// from it: bilinear span16 375.9 insns/px with it, 379.0 with the
+    /// array.)
+    pub(super) square_log2: u32,
+}
+
+/// A square power-of-two repeat's table by its side (`2^5` to `2^8`
+/// texels), or none.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum Square<'a, C> {
+    /// Not a square power-of-two repeat of those sizes.
+    None,
+    /// 32 x 32 texels.
+    L5(&'a [C; 1 << 10]),
+    /// 64 x 64.
+    L6(&'a [C; 1 << 12]),
+    /// 128 x 128.
+    L7(&'a [C; 1 << 14]),
+    /// 256 x 256.
+    L8(&'a [C; 1 << 16]),
 }
 
 /// A power-of-two table with repeat on both axes, as the fast paths use it.
@@ -73,7 +94,8 @@ impl<'a, C: Texel> Sampler<'a, C> {
             v: Axis::new(texture.height, Wrap::Repeat),
             origin: Origin::Centre,
             pow2_repeat: None,
-            square: 0,
+            square: Square::None,
+            square_log2: 0,
         }
         .wrap(Wrap::Repeat, Wrap::Repeat)
     }
@@ -90,14 +112,30 @@ impl<'a, C: Texel> Sampler<'a, C> {
             None
         };
         let square = match pow2_repeat {
-            Some(Pow2 { lw, lh, .. }) if lw == lh && (5..=8).contains(&lw) => lw,
-            _ => 0,
+            Some(Pow2 { table, lw, lh }) if lw == lh => {
+                let as_square = || -> Option<Square<'a, C>> {
+                    Some(match lw {
+                        5 => Square::L5(table.first_chunk()?),
+                        6 => Square::L6(table.first_chunk()?),
+                        7 => Square::L7(table.first_chunk()?),
+                        8 => Square::L8(table.first_chunk()?),
+                        _ => return None,
+                    })
+                };
+                as_square().unwrap_or(Square::None)
+            }
+            _ => Square::None,
+        };
+        let square_log2 = match square {
+            Square::None => 0,
+            _ => lw,
         };
         Sampler {
             u: Axis::new(t.width, u),
             v: Axis::new(t.height, v),
             pow2_repeat,
             square,
+            square_log2,
             ..self
         }
     }

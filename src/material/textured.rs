@@ -11,18 +11,34 @@ use super::texture::{FILTERED_FRAC_BITS, TEXEL_FRAC_BITS, Texel, TexelCoord, rgb
 use crate::formats::{DEPTH_FINE_BITS, DepthFine, MODULATION_FRAC_BITS, Step};
 use crate::{Corner, ShadeBody, Shader};
 
-/// Runs `body` with `$t` the first `2^(2 L)` texels of `$table` as an
+/// Runs `body` with `$t` the first `2^(2 L)` texels of the table as an
 /// array and `L` a constant, when the sampler `$sampler` is a square
-/// power-of-two repeat with `L` (log2 of its side) one of 5 to 8 (its
-/// `square`, decided when it is made): the span loops' masks are then
-/// constants. One test of the kind and one of the length. (`sides $lw,
-/// $lh` tests the sides instead: the filtered span loop takes it except on
-/// ARMv6-M, as with the one test LLVM allocates that loop's registers
-/// worse on the M4, 165.0 -> 168.3 insns/px, and better on ARMv6-M,
-/// 389.0 -> 381.8.)
+/// power-of-two repeat with `L` (log2 of its side) one of 5 to 8: the span
+/// loops' masks are then constants. By default one `match` on the
+/// sampler's `square`, which holds the table as an array of its size
+/// (decided when the sampler is made: no length test per span; M4 nearest
+/// span16 79.2 -> 78.0 insns/px, per pixel 143.1 -> 138.4). `log2`
+/// matches the side's log2 (`square_log2`) and tests `$table`'s length, as
+/// the ARMv6-M filtered span loop does: with the array LLVM allocates its
+/// registers worse (bilinear span16 375.9 -> 379.0). `sides $lw, $lh`
+/// tests the sides instead: the filtered span loop takes it except on
+/// ARMv6-M (with one test LLVM allocates that loop's registers worse on
+/// the M4, 165.0 -> 168.3 insns/px, and better on ARMv6-M, 389.0 -> 381.8).
 macro_rules! square_tables {
     ($sampler:expr, $table:expr, $C:ty, |$t:ident, $L:ident| $body:block) => {
-        square_tables!(@sizes $sampler.square, $table, $C, $t, $L, $body, 5, 6, 7, 8)
+        square_tables!(@kinds $sampler.square, $t, $L, $body, L5 5, L6 6, L7 7, L8 8)
+    };
+    (@kinds $square:expr, $t:ident, $L:ident, $body:block, $($k:ident $l:literal),*) => {
+        match $square {
+            $(super::sampler::Square::$k($t) => {
+                const $L: u32 = $l;
+                $body
+            })*
+            super::sampler::Square::None => {}
+        }
+    };
+    (log2 $sampler:expr, $table:expr, $C:ty, |$t:ident, $L:ident| $body:block) => {
+        square_tables!(@sizes $sampler.square_log2, $table, $C, $t, $L, $body, 5, 6, 7, 8)
     };
     (sides $lw:expr, $lh:expr, $table:expr, $C:ty, |$t:ident, $L:ident| $body:block) => {
         if $lw == $lh {
@@ -447,7 +463,7 @@ impl<C: Texel, F: Filter> Shader<2> for Filtered<'_, C, F> {
                 }};
             }
             if cfg!(fixel_mul16) {
-                square_tables!(self.sampler, table, C, |table, L| {
+                square_tables!(log2 self.sampler, table, C, |table, L| {
                     square_loop!(|table, L|)
                 });
             } else {
