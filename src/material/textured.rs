@@ -277,7 +277,7 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
                     let i = ((v >> 16) & ((1 << L) - 1)) << L | ((u >> 16) & ((1 << L) - 1));
                     table.get(i as usize).copied().unwrap_or(t.fallback)
                 };
-                return nearest_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
+                return nearest_loop::<C, DEPTH>(texel, pixels, depth, (u, v), (du, dv), z, dz);
             });
         } else if cfg!(not(fixel_small)) {
             square_tables!(self.sampler, t.texels, C, |table, L| {
@@ -290,7 +290,7 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
                     table.get(i as usize).copied().unwrap_or(t.fallback)
                 };
                 let (uv, duv) = ((u << k, v << k), (du << k, dv << k));
-                return nearest_loop::<C, DEPTH>(pixels, depth, uv, duv, z, dz, texel);
+                return nearest_loop::<C, DEPTH>(texel, pixels, depth, uv, duv, z, dz);
             });
         }
         let Some(Pow2 { table, lw, lh }) = self.sampler.pow2_repeat else {
@@ -314,13 +314,13 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
                 let i = i as usize & last;
                 table.get(i).copied().unwrap_or(t.fallback)
             };
-            nearest_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
+            nearest_loop::<C, DEPTH>(texel, pixels, depth, (u, v), (du, dv), z, dz);
         } else {
             let texel = move |u: u32, v: u32| {
                 let i = (((v >> 16) << lw) | ((u >> 16) & mw)) as usize & last;
                 table.get(i).copied().unwrap_or(t.fallback)
             };
-            nearest_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
+            nearest_loop::<C, DEPTH>(texel, pixels, depth, (u, v), (du, dv), z, dz);
         }
     }
 }
@@ -512,17 +512,20 @@ fn texel_steps(var: [i32; 2], step: [Step; 2]) -> ((u32, u32), (u32, u32)) {
 /// [`Unfiltered`]'s pow2 span loop ([`span_loop`]) out of line: alone it
 /// keeps the texel's table, the steps and depth in registers (on ARMv6-M
 /// built for size inlined into the span stage's call: see
-/// `SPAN_LOOP_OUT_OF_LINE`).
+/// `SPAN_LOOP_OUT_OF_LINE`). The texel function (the table) comes first,
+/// in a register: as the last argument, on the stack, LLVM read it from
+/// there at each drawn pixel (M4 nearest span16 78.0 -> 77.2 insns/px;
+/// ARMv6-M 230.8 -> 231.0).
 #[cfg_attr(all(fixel_mul16, fixel_small), inline(always))]
 #[cfg_attr(not(all(fixel_mul16, fixel_small)), inline(never))]
 fn nearest_loop<C: Texel, const DEPTH: bool>(
+    texel: impl Fn(u32, u32) -> C,
     pixels: &mut [C],
     depth: &mut [u16],
     uv: (u32, u32),
     duv: (u32, u32),
     z: DepthFine,
     dz: i32,
-    texel: impl Fn(u32, u32) -> C,
 ) {
     if !DEPTH {
         return span_loop::<C, DEPTH>(pixels, depth, uv, duv, z, dz, texel);
