@@ -330,6 +330,43 @@ pub(crate) fn square_quad<C: Copy, F: Filter, const L: u32>(
     (c, frac(s), frac(t))
 }
 
+/// `filter` of [`square_quad`]'s four texels and weights. Where column
+/// `x0` is not the last, each right neighbour is the next texel, so a
+/// row's two are one sub-slice of two (`first_chunk`), read from one base
+/// at offsets 0 and 2 with no mask; at the last column, `square_quad`'s
+/// masked indices. The same texels either way; `filter` is inlined at both.
+/// (M4 per-pixel bilinear 211.0 -> 195.4 insns/px; ARMv6-M unchanged.)
+#[inline(always)]
+pub(crate) fn square_filter<C: Copy, F: Filter, const L: u32, R>(
+    table: &[C],
+    fallback: C,
+    v: &[i32; 2],
+    filter: impl Fn([C; 4], FilterWeight, FilterWeight) -> R,
+) -> R {
+    let m: u32 = (1 << L) - 1;
+    let (s, t) = (v[0] as u32, v[1] as u32);
+    let (i, j) = (s >> TEXEL_FRAC_BITS, t >> TEXEL_FRAC_BITS);
+    let x0 = (i & m) as usize;
+    if x0 < m as usize {
+        let (y0, y1) = (
+            ((j & m) << L) as usize,
+            ((j.wrapping_add(1) & m) << L) as usize,
+        );
+        let pair = |y: usize| {
+            table
+                .get(y + x0..)
+                .and_then(|r| r.first_chunk::<2>())
+                .copied()
+                .unwrap_or([fallback; 2])
+        };
+        let ([a, b], [c, d]) = (pair(y0), pair(y1));
+        let frac = |x: u32| F::weight(x & FRAC_MASK as u32);
+        return filter([a, b, c, d], frac(s), frac(t));
+    }
+    let (c, fw, gw) = square_quad::<C, F, L>(table, fallback, v);
+    filter(c, fw, gw)
+}
+
 /// The nearest texel of a square power-of-two repeat of side `2^L` (as
 /// [`square_quad`]).
 #[inline(always)]

@@ -527,3 +527,109 @@ fn with_shade_is_shade() {
         textured!("textured hermite", Hermite);
     }
 }
+
+/// The texture shaders' span loops ([`Shader::shade_span`]: `Unfiltered`
+/// and `Filtered` on power-of-two repeats) give, pixel for pixel, the
+/// colours and depths of their 16.16 stepping written out one pixel at a
+/// time with the four texels' wrapped indices: on random spans (with and
+/// without a depth buffer, random depths in it) over every square size
+/// they specialise and two they do not, with steps up to 32 texels a pixel
+/// so that spans cross the last column and row (fails if a neighbour, the
+/// last column's wrap, the backward walk or the depth test is off).
+#[test]
+fn span_loops_are_their_stepping() {
+    use crate::formats::{DEPTH_FINE_BITS, Step};
+    use crate::material::sampler::bilinear_weights;
+    use crate::material::textured::texel_steps;
+    use crate::material::{Bilinear, Filter, Filtered, Hermite, Unfiltered};
+    let mut r = Rng(0x5a5e_0002);
+    let mut checked = 0usize;
+    for (w, h) in [
+        (32u32, 32u32),
+        (64, 64),
+        (128, 128),
+        (256, 256),
+        (64, 32),
+        (16, 16),
+    ] {
+        let texels: Vec<Rgb565> = (0..w * h)
+            .map(|_| Rgb565::from(RawU16::new(r.next() as u16)))
+            .collect();
+        let t = Texture::new(&texels, w as usize, h as usize).unwrap();
+        let (mw, mh) = (w - 1, h - 1);
+        let at = |x: u32, y: u32| texels[((y & mh) * w + (x & mw)) as usize];
+        let nearest = |u: u32, v: u32| at(u >> 16, v >> 16);
+        fn filtered<F: Filter>(at: &dyn Fn(u32, u32) -> Rgb565, u: u32, v: u32) -> Rgb565 {
+            let frac =
+                |x: u32| F::weight((x >> (16 - TEXEL_FRAC_BITS)) & ((1 << TEXEL_FRAC_BITS) - 1));
+            let (x, y) = (u >> 16, v >> 16);
+            let c = [at(x, y), at(x + 1, y), at(x, y + 1), at(x + 1, y + 1)];
+            Rgb565::mean4(c, bilinear_weights(frac(u), frac(v)))
+        }
+        let un = Unfiltered::new(t.into());
+        let bi = Filtered::<_, Bilinear>::new(t.into());
+        let he = Filtered::<_, Hermite>::new(t.into());
+        for _ in 0..400 {
+            let n = 1 + (r.next() % 40) as usize;
+            let mut any = || r.next();
+            let var = [0; 2].map(|_| (any() as i32) >> (any() % 12));
+            let step: [Step; 2] = [0; 2].map(|_| (any() as i64) >> (14 + any() % 24));
+            let (z, dz) = (any() as u32, (any() as i32) >> (4 + any() % 20));
+            let depth0: Vec<u16> = (0..n).map(|_| any() as u16).collect();
+            let ((u0, v0), (du, dv)) = texel_steps(var, step);
+            let expect = |texel: &dyn Fn(u32, u32) -> Rgb565, with_depth: bool| {
+                let (mut px, mut d) = (std::vec![Rgb565::BLACK; n], depth0.clone());
+                for i in 0..n {
+                    let k = i as u32;
+                    let (u, v) = (
+                        u0.wrapping_add(du.wrapping_mul(k)),
+                        v0.wrapping_add(dv.wrapping_mul(k)),
+                    );
+                    let zz =
+                        (z.wrapping_add((dz as u32).wrapping_mul(k)) >> DEPTH_FINE_BITS) as u16;
+                    if !with_depth || zz < d[i] {
+                        d[i] = if with_depth { zz } else { d[i] };
+                        px[i] = texel(u, v);
+                    }
+                }
+                (px, d)
+            };
+            let run = |s: &dyn Fn(&mut [Rgb565], &mut [u16]), with_depth: bool| {
+                let (mut px, mut d) = (std::vec![Rgb565::BLACK; n], depth0.clone());
+                if with_depth {
+                    s(&mut px, &mut d);
+                } else {
+                    s(&mut px, &mut []);
+                }
+                (px, d)
+            };
+            for with_depth in [true, false] {
+                macro_rules! check {
+                    ($name:literal, $shader:expr, $texel:expr) => {{
+                        let got = run(
+                            &|px: &mut [Rgb565], d: &mut [u16]| {
+                                if with_depth {
+                                    $shader.shade_span::<true>(px, d, var, step, z, dz)
+                                } else {
+                                    $shader.shade_span::<false>(px, d, var, step, z, dz)
+                                }
+                            },
+                            with_depth,
+                        );
+                        let want = expect($texel, with_depth);
+                        assert_eq!(
+                            got, want,
+                            "{} {w}x{h} {var:?} {step:?} depth {with_depth}",
+                            $name
+                        );
+                        checked += n;
+                    }};
+                }
+                check!("nearest", un, &nearest);
+                check!("bilinear", bi, &|u, v| filtered::<Bilinear>(&at, u, v));
+                check!("hermite", he, &|u, v| filtered::<Hermite>(&at, u, v));
+            }
+        }
+    }
+    assert!(checked > 200_000, "{checked}");
+}

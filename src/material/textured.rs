@@ -6,7 +6,7 @@ use core::marker::PhantomData;
 use embedded_graphics_core::pixelcolor::{PixelColor, Rgb888};
 
 use super::filter::{Bilinear, Filter, Hermite, Nearest};
-use super::sampler::{Pow2, Sampler, bilinear_weights, filter_rgb, square_nearest, square_quad};
+use super::sampler::{Pow2, Sampler, bilinear_weights, filter_rgb, square_filter, square_nearest};
 use super::texture::{FILTERED_FRAC_BITS, TEXEL_FRAC_BITS, Texel, TexelCoord, rgb888};
 use crate::formats::{DEPTH_FINE_BITS, DepthFine, MODULATION_FRAC_BITS, Step};
 use crate::{Corner, ShadeBody, Shader};
@@ -188,8 +188,7 @@ impl<C: Texel, F: Filter, O: PixelColor + From<Rgb888>> Shader<2> for Textured<'
         with_square_shade!(self, body, |table, L, fallback| {
             move |v: &[i32; 2]| {
                 let rgb = if F::INTERPOLATES {
-                    let (c, fw, gw) = square_quad::<C, F, L>(table, fallback, v);
-                    filter_rgb(c, fw, gw)
+                    square_filter::<C, F, L, _>(table, fallback, v, filter_rgb)
                 } else {
                     let c = square_nearest::<C, L>(table, fallback, v).rgb();
                     c.map(|c| u32::from(c) << FILTERED_FRAC_BITS)
@@ -409,8 +408,8 @@ impl<C: Texel, F: Filter> Shader<2> for Filtered<'_, C, F> {
     fn with_shade<B: ShadeBody<2, C>>(&self, body: B) -> B::Out {
         with_square_shade!(self, body, |table, L, fallback| {
             move |v: &[i32; 2]| {
-                let (c, fw, gw) = square_quad::<C, F, L>(table, fallback, v);
-                C::mean4(c, bilinear_weights(fw, gw))
+                let mean = |c, fw, gw| C::mean4(c, bilinear_weights(fw, gw));
+                square_filter::<C, F, L, C>(table, fallback, v, mean)
             }
         })
     }
@@ -458,8 +457,41 @@ impl<C: Texel, F: Filter> Shader<2> for Filtered<'_, C, F> {
             macro_rules! square_loop {
                 (|$t:ident, $l:ident|) => {{
                     const MW: u32 = (1 << $l) - 1;
-                    let texel = texel!($t, $l, MW, MW << $l, (1usize << (2 * $l)) - 1);
-                    return span_loop::<C, DEPTH>(pixels, depth, (u, v), (du, dv), z, dz, texel);
+                    // The four texels as `square_filter` takes them: a row's
+                    // two one sub-slice, except at the last column.
+                    let texel = move |u: u32, v: u32| {
+                        let (x0, y0) = ((u >> 16) & MW, ((v >> 16) << $l) & (MW << $l));
+                        let y1 = y0.wrapping_add(MW + 1) & (MW << $l);
+                        let w = bilinear_weights(frac(u), frac(v));
+                        let (x0, y0, y1) = (x0 as usize, y0 as usize, y1 as usize);
+                        if x0 < MW as usize {
+                            let pair = |y: usize| {
+                                $t.get(y + x0..)
+                                    .and_then(|r| r.first_chunk::<2>())
+                                    .copied()
+                                    .unwrap_or([fallback; 2])
+                            };
+                            let ([a, b], [c, d]) = (pair(y0), pair(y1));
+                            return C::mean4([a, b, c, d], w);
+                        }
+                        let x1 = (x0 + 1) & MW as usize;
+                        let last = (1usize << (2 * $l)) - 1;
+                        let at = |i: usize| $t.get(i & last).copied().unwrap_or(fallback);
+                        C::mean4([at(y0 | x0), at(y0 | x1), at(y1 | x0), at(y1 | x1)], w)
+                    };
+                    // Backward, as the nearest loop: one index for both
+                    // buffers, where forward the M4 kept the pixel pointer
+                    // in memory (bilinear 16-px spans 157.1 -> 154.4
+                    // insns/px).
+                    return backward_loop::<C, DEPTH>(
+                        pixels,
+                        depth,
+                        (u, v),
+                        (du, dv),
+                        z,
+                        dz,
+                        texel,
+                    );
                 }};
             }
             if cfg!(fixel_mul16) {
@@ -500,7 +532,7 @@ const TEXEL16_SHIFT: u32 = 16 - TEXEL_FRAC_BITS;
 /// unit up, as the provided loop rounds, the step keeping 16 of the 32.32
 /// step's fraction bits.
 #[inline(always)]
-fn texel_steps(var: [i32; 2], step: [Step; 2]) -> ((u32, u32), (u32, u32)) {
+pub(super) fn texel_steps(var: [i32; 2], step: [Step; 2]) -> ((u32, u32), (u32, u32)) {
     let start = |v: i32| ((v as u32) << TEXEL16_SHIFT).wrapping_add(1 << (TEXEL16_SHIFT - 1));
     let per_pixel = |s: Step| (s >> (32 - TEXEL16_SHIFT)) as u32;
     (
@@ -527,6 +559,21 @@ fn nearest_loop<C: Texel, const DEPTH: bool>(
     z: DepthFine,
     dz: i32,
 ) {
+    backward_loop::<C, DEPTH>(pixels, depth, uv, duv, z, dz, texel);
+}
+
+/// [`span_loop`] from the span's last pixel back to its first, with one
+/// index for both buffers.
+#[inline(always)]
+fn backward_loop<C: Texel, const DEPTH: bool>(
+    pixels: &mut [C],
+    depth: &mut [u16],
+    uv: (u32, u32),
+    duv: (u32, u32),
+    z: DepthFine,
+    dz: i32,
+    texel: impl Fn(u32, u32) -> C,
+) {
     if !DEPTH {
         return span_loop::<C, DEPTH>(pixels, depth, uv, duv, z, dz, texel);
     }
@@ -534,8 +581,8 @@ fn nearest_loop<C: Texel, const DEPTH: bool>(
     // depth are the first's plus `i` steps, exact modulo 2^32 whichever
     // way they are stepped, so the bits are the forward loop's. Counting
     // down, one index serves both slices and the end test is the index's
-    // own flag (M4: 87.6 -> 85.9 insns/px; the filtered loops are faster
-    // forward).
+    // own flag (M4: 87.6 -> 85.9 insns/px; the filtered loop for square
+    // tables runs backward too).
     let n = pixels.len().min(depth.len());
     let back = |x: u32, dx: u32| x.wrapping_add(dx.wrapping_mul(n as u32));
     let (mut u, mut v, mut z) = (back(uv.0, duv.0), back(uv.1, duv.1), back(z, dz as u32));
