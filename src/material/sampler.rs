@@ -330,12 +330,22 @@ pub(crate) fn square_quad<C: Copy, F: Filter, const L: u32>(
     (c, frac(s), frac(t))
 }
 
+/// Whether the square tables' filtered paths read a row's two texels as
+/// one pair ([`square_filter`]; its span loop runs backward too): on
+/// 32-bit cores, and in the unit tests, which so check that path on the
+/// host. On 64-bit hosts the four masked indices, forward, which the
+/// `u64` mean of Rgb565 takes better (callgrind, ten frames: bilinear
+/// 16-px spans 88.3 M instructions against 102.0 M, per pixel 114.5 M
+/// against 132.4 M).
+pub(super) const PAIRS: bool = cfg!(any(target_pointer_width = "32", test));
+
 /// `filter` of [`square_quad`]'s four texels and weights. Where column
-/// `x0` is not the last, each right neighbour is the next texel, so a
-/// row's two are one sub-slice of two (`first_chunk`), read from one base
-/// at offsets 0 and 2 with no mask; at the last column, `square_quad`'s
-/// masked indices. The same texels either way; `filter` is inlined at both.
-/// (M4 per-pixel bilinear 211.0 -> 195.4 insns/px; ARMv6-M unchanged.)
+/// `x0` is not the last (and [`PAIRS`]), each right neighbour is the next
+/// texel, so a row's two are one sub-slice of two (`first_chunk`), read
+/// from one base with no mask (on the M4 one unaligned 32-bit load); at
+/// the last column, `square_quad`'s masked indices. The same texels either
+/// way; `filter` is inlined at both. (M4 per-pixel bilinear 211.0 -> 195.4
+/// insns/px; ARMv6-M unchanged.)
 #[inline(always)]
 pub(crate) fn square_filter<C: Copy, F: Filter, const L: u32, R>(
     table: &[C],
@@ -347,7 +357,7 @@ pub(crate) fn square_filter<C: Copy, F: Filter, const L: u32, R>(
     let (s, t) = (v[0] as u32, v[1] as u32);
     let (i, j) = (s >> TEXEL_FRAC_BITS, t >> TEXEL_FRAC_BITS);
     let x0 = (i & m) as usize;
-    if x0 < m as usize {
+    if PAIRS && x0 < m as usize {
         let (y0, y1) = (
             ((j & m) << L) as usize,
             ((j.wrapping_add(1) & m) << L) as usize,

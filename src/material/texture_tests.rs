@@ -535,7 +535,9 @@ fn with_shade_is_shade() {
 /// without a depth buffer, random depths in it) over every square size
 /// they specialise and two they do not, with steps up to 32 texels a pixel
 /// so that spans cross the last column and row (fails if a neighbour, the
-/// last column's wrap, the backward walk or the depth test is off).
+/// last column's wrap, the backward walk or the depth test is off). The
+/// unit tests build the 32-bit cores' filtered loops (`sampler::PAIRS`);
+/// the host's own are those of every frame the integration tests draw.
 #[test]
 fn span_loops_are_their_stepping() {
     use crate::formats::{DEPTH_FINE_BITS, Step};

@@ -6,7 +6,9 @@ use core::marker::PhantomData;
 use embedded_graphics_core::pixelcolor::{PixelColor, Rgb888};
 
 use super::filter::{Bilinear, Filter, Hermite, Nearest};
-use super::sampler::{Pow2, Sampler, bilinear_weights, filter_rgb, square_filter, square_nearest};
+use super::sampler::{
+    PAIRS, Pow2, Sampler, bilinear_weights, filter_rgb, square_filter, square_nearest,
+};
 use super::texture::{FILTERED_FRAC_BITS, TEXEL_FRAC_BITS, Texel, TexelCoord, rgb888};
 use crate::formats::{DEPTH_FINE_BITS, DepthFine, MODULATION_FRAC_BITS, Step};
 use crate::{Corner, ShadeBody, Shader};
@@ -457,6 +459,20 @@ impl<C: Texel, F: Filter> Shader<2> for Filtered<'_, C, F> {
             macro_rules! square_loop {
                 (|$t:ident, $l:ident|) => {{
                     const MW: u32 = (1 << $l) - 1;
+                    // On 64-bit hosts the four masked indices, forward
+                    // (`PAIRS`).
+                    if !PAIRS {
+                        let texel = texel!($t, $l, MW, MW << $l, (1usize << (2 * $l)) - 1);
+                        return span_loop::<C, DEPTH>(
+                            pixels,
+                            depth,
+                            (u, v),
+                            (du, dv),
+                            z,
+                            dz,
+                            texel,
+                        );
+                    }
                     // The four texels as `square_filter` takes them: a row's
                     // two one sub-slice, except at the last column.
                     let texel = move |u: u32, v: u32| {
