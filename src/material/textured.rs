@@ -459,19 +459,12 @@ impl<C: Texel, F: Filter> Shader<2> for Filtered<'_, C, F> {
             macro_rules! square_loop {
                 (|$t:ident, $l:ident|) => {{
                     const MW: u32 = (1 << $l) - 1;
+                    let (uv, duv) = ((u, v), (du, dv));
                     // On 64-bit hosts the four masked indices, forward
                     // (`PAIRS`).
                     if !PAIRS {
                         let texel = texel!($t, $l, MW, MW << $l, (1usize << (2 * $l)) - 1);
-                        return span_loop::<C, DEPTH>(
-                            pixels,
-                            depth,
-                            (u, v),
-                            (du, dv),
-                            z,
-                            dz,
-                            texel,
-                        );
+                        return span_loop::<C, DEPTH>(pixels, depth, uv, duv, z, dz, texel);
                     }
                     // The four texels as `square_filter` takes them: a row's
                     // two one sub-slice, except at the last column.
@@ -499,15 +492,7 @@ impl<C: Texel, F: Filter> Shader<2> for Filtered<'_, C, F> {
                     // buffers, where forward the M4 kept the pixel pointer
                     // in memory (bilinear 16-px spans 157.1 -> 154.4
                     // insns/px).
-                    return backward_loop::<C, DEPTH>(
-                        pixels,
-                        depth,
-                        (u, v),
-                        (du, dv),
-                        z,
-                        dz,
-                        texel,
-                    );
+                    return backward_loop::<C, DEPTH>(pixels, depth, uv, duv, z, dz, texel);
                 }};
             }
             if cfg!(fixel_mul16) {
