@@ -53,17 +53,17 @@ pub enum Cull {
 
 /// An edge function `E(px, py) = a px + b py + c` over pixel indices, whose
 /// value at the centre of pixel `(px, py)` is the exact cross product of the
-/// edge with the centre, and the top-left bias: covered iff `E + bias >= 0`.
+/// edge with the centre plus the top-left bias (0 on a top or left edge, -1
+/// otherwise): covered iff `E >= 0`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Edge {
-    /// Change per pixel to the right.
-    pub a: i64,
-    /// Change per row down.
-    pub b: i64,
-    /// Value at pixel (0, 0).
+    /// Change per pixel to the right (an edge's rise in subpixels times
+    /// 2^8: under 2^31 within [`SUBPIXEL_LIMIT`]).
+    pub a: i32,
+    /// Change per row down (likewise).
+    pub b: i32,
+    /// Value at pixel (0, 0), the bias included.
     pub c: i64,
-    /// 0 on a top or left edge, -1 otherwise.
-    pub bias: i64,
 }
 
 impl Edge {
@@ -73,20 +73,20 @@ impl Edge {
         let (dx, dy) = (bx.wrapping_sub(ax), by.wrapping_sub(ay));
         let half = SUBPIXEL_ONE / 2;
         let top_left = dy < 0 || (dy == 0 && dx > 0);
+        let bias = if top_left { 0 } else { -1 };
         Edge {
-            // (Negated in 32 bits, |dy| < 2^23: LLVM makes `-(x << 8)` an
-            // `i64` multiply by -256, a library call on ARMv6-M.)
-            a: i64::from(dy.wrapping_neg()) << SUBPIXEL_BITS,
-            b: i64::from(dx) << SUBPIXEL_BITS,
-            c: mul_ii(dx, half - ay) - mul_ii(dy, half - ax),
-            bias: if top_left { 0 } else { -1 },
+            // (|dx|, |dy| < 2^23: each times 2^8 fits an i32.)
+            a: dy.wrapping_neg() << SUBPIXEL_BITS,
+            b: dx << SUBPIXEL_BITS,
+            c: mul_ii(dx, half - ay) - mul_ii(dy, half - ax) + bias,
         }
     }
 
-    /// The edge function at the centre of pixel `(px, py)`.
+    /// The edge function at the centre of pixel `(px, py)`, the bias
+    /// included.
     #[inline(always)]
     pub fn at(&self, px: i32, py: i32) -> i64 {
-        self.a * i64::from(px) + self.b * i64::from(py) + self.c
+        i64::from(self.a) * i64::from(px) + i64::from(self.b) * i64::from(py) + self.c
     }
 }
 

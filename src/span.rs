@@ -12,7 +12,8 @@
 //! band starts, so bands put together equal the full frame bit for bit.
 
 use crate::formats::{
-    DEPTH_FINE_BITS, DepthFine, SUBPIXEL_BITS, SUBPIXEL_ONE, Step, mul_iu, mul_wrapping_short,
+    DEPTH_FINE_BITS, DepthFine, SUBPIXEL_BITS, SUBPIXEL_ONE, Step, mul_iu, mul_short,
+    mul_wrapping_short,
 };
 use crate::mode::Interpolation;
 use crate::setup::{
@@ -171,21 +172,22 @@ enum Bound {
 impl Bound {
     /// The bound of `e` at row `py`, ready to step down.
     fn new(e: &Edge, py: i32) -> Bound {
-        // Covered iff a px + (b py + c + bias) >= 0.
+        // Covered iff a px + (b py + c) >= 0 (c with the bias).
         // (Rows are within the screen, under MAX_SCREEN <= 2^16: on ARMv6-M
         // the product is two 16-bit halves' where an i64 one is a library
         // call.)
-        let rest = mul_wrapping_short(e.b, py as u16) + e.c + e.bias;
-        if e.a > 0 {
+        let rest = mul_short(e.b, py as u16) + e.c;
+        let (a, b) = (i64::from(e.a), i64::from(e.b));
+        if a > 0 {
             // px >= ceil(-rest / a) = floor((a - 1 - rest) / a)
-            Bound::Left(FloorDda::new(e.a - 1 - rest, -e.b, e.a))
-        } else if e.a < 0 {
+            Bound::Left(FloorDda::new(a - 1 - rest, -b, a))
+        } else if a < 0 {
             // px <= floor(rest / -a)
-            Bound::Right(FloorDda::new(rest, e.b, -e.a))
+            Bound::Right(FloorDda::new(rest, b, -a))
         } else {
             Bound::Row {
                 value: rest,
-                step: e.b,
+                step: b,
             }
         }
     }
@@ -336,22 +338,22 @@ fn row_range<const N: usize>(tri: &Triangle<N>, y_first: i32, y_last: i32) -> Op
             continue;
         }
         // Covered iff v + n b >= 0 on row ya + n (b: the edge's change per row).
-        let v = mul_wrapping_short(e.b, ya as u16) + e.c + e.bias;
+        let (v, b) = (mul_short(e.b, ya as u16) + e.c, i64::from(e.b));
         // (`checked_div`, never `None` here, so that no panic path is
         // compiled in; b and v are far inside the i64 range.)
-        let (lo, hi) = if e.b > 0 {
+        let (lo, hi) = if b > 0 {
             // n >= ceil(-v / b)
             let n = if v >= 0 {
                 0
             } else {
-                (e.b - 1 - v).checked_div(e.b).unwrap_or(0)
+                (b - 1 - v).checked_div(b).unwrap_or(0)
             };
             (i64::from(ya) + n, i64::from(yb))
-        } else if e.b < 0 && v >= 0 {
+        } else if b < 0 && v >= 0 {
             // n <= floor(v / -b)
-            let n = v.checked_div(e.b.wrapping_neg()).unwrap_or(0);
+            let n = v.checked_div(-b).unwrap_or(0);
             (i64::from(ya), i64::from(ya) + n)
-        } else if e.b == 0 && v >= 0 {
+        } else if b == 0 && v >= 0 {
             (i64::from(ya), i64::from(yb))
         } else {
             return None;

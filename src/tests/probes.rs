@@ -359,7 +359,9 @@ fn row_walk_in_32_bits_equals_the_64_bit_reference() {
         // Rows walked in more than one chunk (a bound moves by at most
         // 2^29 px per chunk).
         let fast = tri.edges.iter().any(|e| {
-            e.a != 0 && i64::from(tri.rows.1 - tri.rows.0) > (1 << 29) / ((e.b / e.a).abs() + 2)
+            e.a != 0
+                && i64::from(tri.rows.1 - tri.rows.0)
+                    > (1 << 29) / ((i64::from(e.b) / i64::from(e.a)).abs() + 2)
         });
         chunked += usize::from(fast);
         flat += usize::from(tri.edges.iter().any(|e| e.a == 0));
