@@ -18,7 +18,7 @@
 
 use crate::formats::{
     ATTR_BITS, ATTR_ONE, BARY_BITS, Bary, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS,
-    PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz64, mix_short, mul_ii, mul_iu,
+    PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz64, mix_short, mul_ii, mul_iu, mul_short,
     mul_wrapping, mul_wrapping_short, recip_knot, recip_knot_quarter, sar64, shl64,
     shr_low32_short,
 };
@@ -82,11 +82,13 @@ impl Edge {
         }
     }
 
-    /// The edge function at the centre of pixel `(px, py)`, the bias
-    /// included.
+    /// The edge function at the centre of pixel 0 of row `py` (a row of the
+    /// screen), the bias included: pixel `px` of the row is covered iff
+    /// `a px + at_row(py) >= 0`. (On ARMv6-M the product is two 16-bit
+    /// halves' where an `i64` one is a library call.)
     #[inline(always)]
-    pub fn at(&self, px: i32, py: i32) -> i64 {
-        i64::from(self.a) * i64::from(px) + i64::from(self.b) * i64::from(py) + self.c
+    pub fn at_row(&self, py: u16) -> i64 {
+        mul_short(self.b, py) + self.c
     }
 }
 

@@ -12,8 +12,7 @@
 //! band starts, so bands put together equal the full frame bit for bit.
 
 use crate::formats::{
-    DEPTH_FINE_BITS, DepthFine, SUBPIXEL_BITS, SUBPIXEL_ONE, Step, mul_iu, mul_short,
-    mul_wrapping_short,
+    DEPTH_FINE_BITS, DepthFine, SUBPIXEL_BITS, SUBPIXEL_ONE, Step, mul_iu, mul_wrapping_short,
 };
 use crate::mode::Interpolation;
 use crate::setup::{
@@ -172,11 +171,9 @@ enum Bound {
 impl Bound {
     /// The bound of `e` at row `py`, ready to step down.
     fn new(e: &Edge, py: i32) -> Bound {
-        // Covered iff a px + (b py + c) >= 0 (c with the bias).
-        // (Rows are within the screen, under MAX_SCREEN <= 2^16: on ARMv6-M
-        // the product is two 16-bit halves' where an i64 one is a library
-        // call.)
-        let rest = mul_short(e.b, py as u16) + e.c;
+        // Covered iff a px + rest >= 0. (Rows are within the screen, under
+        // MAX_SCREEN <= 2^16.)
+        let rest = e.at_row(py as u16);
         let (a, b) = (i64::from(e.a), i64::from(e.b));
         if a > 0 {
             // px >= ceil(-rest / a) = floor((a - 1 - rest) / a)
@@ -338,7 +335,7 @@ fn row_range<const N: usize>(tri: &Triangle<N>, y_first: i32, y_last: i32) -> Op
             continue;
         }
         // Covered iff v + n b >= 0 on row ya + n (b: the edge's change per row).
-        let (v, b) = (mul_short(e.b, ya as u16) + e.c, i64::from(e.b));
+        let (v, b) = (e.at_row(ya as u16), i64::from(e.b));
         // (`checked_div`, never `None` here, so that no panic path is
         // compiled in; b and v are far inside the i64 range.)
         let (lo, hi) = if b > 0 {
