@@ -467,7 +467,10 @@ impl<C: Texel, F: Filter> Shader<2> for Filtered<'_, C, F> {
                         return span_loop::<C, DEPTH>(pixels, depth, uv, duv, z, dz, texel);
                     }
                     // The four texels as `square_filter` takes them: a row's
-                    // two one sub-slice, except at the last column.
+                    // two one sub-slice, except at the last column. (Written
+                    // out again: shared through a helper or `square_filter`
+                    // itself, LLVM allocated one loop or the other worse;
+                    // README, "Tried this stop".)
                     let texel = move |u: u32, v: u32| {
                         let (x0, y0) = ((u >> 16) & MW, ((v >> 16) << $l) & (MW << $l));
                         let y1 = y0.wrapping_add(MW + 1) & (MW << $l);
