@@ -466,6 +466,42 @@ pub fn mix_short(l: [i32; 2], d: [i32; 2]) -> i32 {
     m >> 14
 }
 
+/// `floor((l_1 d_1 + l_2 d_2) / 2^30)` for convex weights (`l_k >= 0`,
+/// `l_1 + l_2 <= 2^30`: a pixel inside the attribute triangle) and `d_k`
+/// in `(-2^29, 2^29)`, exact: the varyings' weighted sum at a knot inside
+/// the triangle. From 15-bit pieces of both factors, so that every partial
+/// sum fits an `i32`: eight 32-bit products where two [`mul_ii`]s take
+/// eight and the 64-bit carries on ARMv6-M. The same value as the 64-bit
+/// sum on every target.
+///
+/// ```
+/// use fixel::formats::mix_convex;
+/// let (l, d) = ([(1 << 30) - 5, 5], [(1 << 29) - 1, -(1 << 29) + 1]);
+/// let exact = (i64::from(l[0]) * i64::from(d[0]) + i64::from(l[1]) * i64::from(d[1])) >> 30;
+/// assert_eq!(i64::from(mix_convex(l, d)), exact);
+/// ```
+#[inline(always)]
+pub fn mix_convex(l: [i32; 2], d: [i32; 2]) -> i32 {
+    // x = h 2^15 + o (o in [0, 2^15)), so l_k d_k = lh dh 2^30 + (lh do +
+    // lo dh) 2^15 + lo do, and floor(sum / 2^30) = s + floor((m +
+    // floor(r / 2^15)) / 2^15) with s = sum lh dh, m = sum (lh do + lo dh),
+    // r = sum lo do. With lh_1 + lh_2 <= 2^15 and |dh| <= 2^14: the lh do
+    // sum is under 2^30, each lo dh under 2^29 in magnitude, r under 2^31,
+    // and m + r / 2^15 under 2 (2^15 - 1)^2 + 2^16 < 2^31: no partial sum
+    // leaves the i32 range (s itself is under 2^30 in magnitude).
+    let (lh, lo) = (l.map(|l| l >> 15), l.map(|l| l & 0x7FFF));
+    let (dh, dl) = (d.map(|d| d >> 15), d.map(|d| d & 0x7FFF));
+    let s = lh[0]
+        .wrapping_mul(dh[0])
+        .wrapping_add(lh[1].wrapping_mul(dh[1]));
+    let m = (lh[0].wrapping_mul(dl[0]))
+        .wrapping_add(lo[0].wrapping_mul(dh[0]))
+        .wrapping_add(lh[1].wrapping_mul(dl[1]))
+        .wrapping_add(lo[1].wrapping_mul(dh[1]));
+    let r = (lo[0].wrapping_mul(dl[0]) as u32).wrapping_add(lo[1].wrapping_mul(dl[1]) as u32);
+    s.wrapping_add(m.wrapping_add((r >> 15) as i32) >> 15)
+}
+
 #[inline(always)]
 fn mul_short_halves(a: i32, b: u16) -> i64 {
     // a = ah 2^16 + al with al unsigned: |ah b| < 2^31, al b < 2^32.
@@ -798,6 +834,44 @@ mod tests {
             assert!(u64::from(recip_norm(x)).abs_diff(exact) <= 4, "{x:#x}");
             assert!(u64::from(recip_knot(x)).abs_diff(exact) <= 11, "{x:#x}");
             assert_eq!(recip_knot_quarter(x), recip_knot(x) >> 2, "{x:#x}");
+        }
+    }
+
+    #[test]
+    fn mix_convex_is_the_64_bit_sum() {
+        let mut r = crate::tests::Rng(0x3c1d_05e2);
+        let one = 1i32 << 30;
+        let l_ends = [
+            [0, 0],
+            [one, 0],
+            [0, one],
+            [one - 1, 1],
+            [1 << 29, 1 << 29],
+            [(1 << 29) - 1, (1 << 29) + 1],
+            [0x7FFF, 0x8000],
+            [one - 0x7FFF, 0x7FFF],
+            [1, 0],
+        ];
+        let top = (1 << 29) - 1;
+        let d_ends = [0, 1, -1, top, -top, 0x7FFF, -0x8000, 0x8000, -0x7FFF];
+        let mut cases = std::vec::Vec::new();
+        for &l in &l_ends {
+            for &d1 in &d_ends {
+                for &d2 in &d_ends {
+                    cases.push((l, [d1, d2]));
+                }
+            }
+        }
+        let d = |r: &mut crate::tests::Rng| (r.next() as i32) % (1 << 29);
+        cases.extend((0..400_000).map(|_| {
+            let l1 = (r.next() % (one as u64 + 1)) as i32;
+            let l2 = (r.next() % ((one - l1) as u64 + 1)) as i32;
+            ([l1, l2], [d(&mut r), d(&mut r)])
+        }));
+        for (l, dd) in cases {
+            let exact =
+                (i64::from(l[0]) * i64::from(dd[0]) + i64::from(l[1]) * i64::from(dd[1])) >> 30;
+            assert_eq!(i64::from(mix_convex(l, dd)), exact, "{l:?} {dd:?}");
         }
     }
 

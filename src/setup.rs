@@ -16,6 +16,8 @@
 //! corners' range ([`Triangle::resolve`]). Stepping and direct evaluation
 //! give the same bits, so bands equal the full frame.
 
+#[cfg(fixel_mul16)]
+use crate::formats::mix_convex;
 use crate::formats::{
     ATTR_BITS, ATTR_ONE, BARY_BITS, Bary, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS,
     PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz64, mix_short, mul_ii, mul_iu, mul_short,
@@ -336,6 +338,10 @@ pub struct Triangle<const N: usize> {
     /// On ARMv6-M, every difference in `dvar` is under 2^15 in magnitude,
     /// so the knot's sums can take [`mix_short`] (elsewhere `false`).
     short: bool,
+    /// On ARMv6-M, every difference in `dvar` is under 2^29 in magnitude,
+    /// so a knot inside the triangle can take [`mix_convex`].
+    #[cfg(fixel_mul16)]
+    convex: bool,
 }
 
 /// Values at one pixel: varyings and depth (rounding offset included).
@@ -506,6 +512,8 @@ pub(crate) fn setup_unchecked<const N: usize>(
         hi[k] = v0.var[k].max(v1.var[k]).max(v2.var[k]);
     }
     let short = cfg!(fixel_mul16) && dvar.iter().flatten().all(|d| d.unsigned_abs() < 1 << 15);
+    #[cfg(fixel_mul16)]
+    let convex = dvar.iter().flatten().all(|d| d.unsigned_abs() < 1 << 29);
     // Depth's gradients through one reciprocal of the area: D scaled into
     // [2^60, 2^62) (up exactly, or its top 29 bits), D' = D >> (32 + extra).
     let up = 61u32.saturating_sub(bits);
@@ -542,6 +550,8 @@ pub(crate) fn setup_unchecked<const N: usize>(
         hi,
         dz_dx,
         short,
+        #[cfg(fixel_mul16)]
+        convex,
     }
 }
 
@@ -703,22 +713,34 @@ impl<const N: usize> Triangle<N> {
         // compares the two). Not on ARMv6-M, where the test
         // costs more than the clamp (measured: bilinear per pixel 636.1 ->
         // 640.8 insns/px with it; the M4's 237.2 -> 226.3).
-        if !cfg!(fixel_mul16)
-            && (l1 | l2) >= 0
-            && (l1 as u32).wrapping_add(l2 as u32) < 1 << BARY_BITS
-        {
+        // (On ARMv6-M only for differences under 2^29, [`mix_convex`]'s
+        // range; `#[cfg]` rather than `cfg!`, with which the M4's per-pixel
+        // frames took 0.7 % more.)
+        #[cfg(fixel_mul16)]
+        let convex = self.convex;
+        #[cfg(not(fixel_mul16))]
+        let convex = true;
+        if convex && (l1 | l2) >= 0 && (l1 as u32).wrapping_add(l2 as u32) < 1 << BARY_BITS {
             return self.mix_inside([l1, l2]);
         }
         self.mix_clamped([l1, l2])
     }
 
     /// [`mix`](Self::mix) for weights inside the attribute triangle: no
-    /// clamp.
+    /// clamp. (On ARMv6-M for differences under 2^29, [`mix_convex`].)
     #[inline(always)]
     fn mix_inside(&self, [l1, l2]: [Bary; 2]) -> [i32; N] {
         let mut var = self.var0;
         for k in 0..N {
-            var[k] = self.var0[k].wrapping_add(self.weighted(k, [l1, l2]));
+            #[cfg(fixel_mul16)]
+            let q = if self.short {
+                mix_short([l1, l2], [self.dvar[0][k], self.dvar[1][k]])
+            } else {
+                mix_convex([l1, l2], [self.dvar[0][k], self.dvar[1][k]])
+            };
+            #[cfg(not(fixel_mul16))]
+            let q = self.weighted(k, [l1, l2]);
+            var[k] = self.var0[k].wrapping_add(q);
         }
         var
     }
