@@ -502,6 +502,30 @@ pub fn mix_convex(l: [i32; 2], d: [i32; 2]) -> i32 {
     s.wrapping_add(m.wrapping_add((r >> 15) as i32) >> 15)
 }
 
+/// `floor(p r / 2^29)` modulo 2^32 for `p` in `[0, 2^30)` and `r` in
+/// `[0, 2^31)`, exact: a knot's weight for a pixel near the triangle, from
+/// 15-bit pieces of both factors, four 32-bit products where [`mul_ii`]
+/// takes four and the 64-bit carries on ARMv6-M. The same value as the
+/// 64-bit product's bits 29 to 60 on every target.
+///
+/// ```
+/// use fixel::formats::weight_near;
+/// let (p, r) = ((1 << 30) - 1, (1 << 30) + 3);
+/// assert_eq!(weight_near(p, r), ((i64::from(p) * i64::from(r)) >> 29) as u32);
+/// ```
+#[inline(always)]
+pub fn weight_near(p: u32, r: u32) -> u32 {
+    // x = h 2^15 + o (o in [0, 2^15)): p r = ph rh 2^30 + (ph ro + po rh)
+    // 2^15 + po ro, so floor(p r / 2^29) = 2 ph rh + floor((m + floor(po ro
+    // / 2^15)) / 2^14) with m = ph ro + po rh: ph < 2^15 and rh < 2^16, so
+    // m < 2^30 + 2^31 and the sum fits a u32.
+    let (ph, po) = (p >> 15, p & 0x7FFF);
+    let (rh, ro) = (r >> 15, r & 0x7FFF);
+    let m = (ph * ro).wrapping_add(po * rh);
+    let s = (ph.wrapping_mul(rh)) << 1;
+    s.wrapping_add(m.wrapping_add((po * ro) >> 15) >> 14)
+}
+
 #[inline(always)]
 fn mul_short_halves(a: i32, b: u16) -> i64 {
     // a = ah 2^16 + al with al unsigned: |ah b| < 2^31, al b < 2^32.
@@ -872,6 +896,46 @@ mod tests {
             let exact =
                 (i64::from(l[0]) * i64::from(dd[0]) + i64::from(l[1]) * i64::from(dd[1])) >> 30;
             assert_eq!(i64::from(mix_convex(l, dd)), exact, "{l:?} {dd:?}");
+        }
+    }
+
+    #[test]
+    fn weight_near_is_the_64_bit_product() {
+        let mut r = crate::tests::Rng(0x3c1d_05e3);
+        let p_ends = [
+            0u32,
+            1,
+            0x7FFF,
+            0x8000,
+            (1 << 29) - 1,
+            1 << 29,
+            (1 << 30) - 1,
+        ];
+        let r_ends = [
+            0u32,
+            1,
+            0x7FFF,
+            0x8000,
+            1 << 29,
+            (1 << 29) + 1,
+            1 << 30,
+            (1 << 30) + 3,
+            (1 << 31) - 1,
+        ];
+        let mut cases = std::vec::Vec::new();
+        for &p in &p_ends {
+            for &q in &r_ends {
+                cases.push((p, q));
+            }
+        }
+        cases.extend((0..400_000).map(|_| {
+            let p = (r.next() >> 34) as u32; // [0, 2^30)
+            let q = (r.next() >> 33) as u32; // [0, 2^31)
+            (p, q)
+        }));
+        for (p, q) in cases {
+            let exact = ((u64::from(p) * u64::from(q)) >> 29) as u32;
+            assert_eq!(weight_near(p, q), exact, "{p:#x} {q:#x}");
         }
     }
 

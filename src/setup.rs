@@ -16,14 +16,14 @@
 //! corners' range ([`Triangle::resolve`]). Stepping and direct evaluation
 //! give the same bits, so bands equal the full frame.
 
-#[cfg(fixel_mul16)]
-use crate::formats::mix_convex;
 use crate::formats::{
     ATTR_BITS, ATTR_ONE, BARY_BITS, Bary, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS,
     PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz64, mix_short, mul_ii, mul_iu, mul_short,
     mul_wrapping, mul_wrapping_short, recip_knot, recip_knot_quarter, sar64, shl64,
     shr_low32_short,
 };
+#[cfg(fixel_mul16)]
+use crate::formats::{mix_convex, weight_near};
 use crate::mode::{FloatVertices, VertexPath};
 use crate::vertex::{Viewport, WinVertex};
 
@@ -636,6 +636,13 @@ pub fn knot_weights(den: u32, p1: i32, p2: i32) -> [Bary; 2] {
             (mul_ii(p, r) >> 29) as i32
         }
     };
+    // On ARMv6-M, both `p_k` in [0, 2^30) (a pixel near the triangle):
+    // the same weights from 32-bit products.
+    #[cfg(fixel_mul16)]
+    if ((p1 | p2) as u32) < 1 << 30 {
+        let w = |p: i32| weight_near(p as u32, r as u32) as i32;
+        return [w(p1), w(p2)];
+    }
     [w(p1), w(p2)]
 }
 
