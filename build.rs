@@ -3,6 +3,8 @@
 //!   (ARMv6-M, ARMv8-M Baseline), so `formats::mul_*` build widening
 //!   products from 16-bit halves instead of calling a 64-bit library
 //!   routine. The products are exact either way: the same bits.
+//!   Any target may set it with `RUSTFLAGS="--cfg fixel_mul16"`: the
+//!   host then runs the ARMv6-M arithmetic, which CI tests that way.
 //! - `fixel_small`: fixel is built for size (`opt-level = "s"` or `"z"`),
 //!   so those products are called rather than inlined at every use.
 fn main() {

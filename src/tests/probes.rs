@@ -626,3 +626,40 @@ fn mix_without_the_clamp_inside_is_the_clamped_mix() {
         "{inside} inside, {clamped} outside"
     );
 }
+
+/// A knot's weights are `floor(p_k r / 2^29)` (their low 32 bits) with `r`
+/// the knot's reciprocal of `4 den`, whichever products build them (on
+/// ARMv6-M, 15-bit pieces for `p_k` in `[0, 2^30)`; built with `--cfg
+/// fixel_mul16`, the host runs that path too): random `den` with bit 29
+/// set, `p_k` in, on and beyond `[0, den]`, negative and anywhere.
+#[test]
+fn knot_weights_are_the_wide_products() {
+    use crate::formats::recip_knot_quarter;
+    use crate::setup::knot_weights;
+    let mut rng = Rng(0x6b6e_6f74);
+    let (mut near, mut far) = (0, 0);
+    for i in 0..400_000u32 {
+        let den = (1 << 29) | (rng.next() as u32 & ((1 << 29) - 1));
+        let mut p = || match i % 5 {
+            0 => (rng.next() % (u64::from(den) + 1)) as i32,
+            1 => (rng.next() as u32 >> 2) as i32,
+            2 => -((rng.next() % (1 << 20)) as i32),
+            3 => ((1 << 30) - 1 - (rng.next() % 64) as i32) ^ (i as i32 & 1) << 30,
+            _ => rng.next() as i32,
+        };
+        let (p1, p2) = (p(), p());
+        let r = i64::from(recip_knot_quarter(den << 2));
+        let wide = |p: i32| ((i64::from(p) * r) >> 29) as i32;
+        assert_eq!(
+            knot_weights(den, p1, p2),
+            [wide(p1), wide(p2)],
+            "{den:#x} {p1} {p2}"
+        );
+        if ((p1 | p2) as u32) < 1 << 30 {
+            near += 1;
+        } else {
+            far += 1;
+        }
+    }
+    assert!(near > 100_000 && far > 100_000, "{near} near, {far} far");
+}
