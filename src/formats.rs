@@ -521,9 +521,11 @@ pub fn weight_near(p: u32, r: u32) -> u32 {
     // m < 2^30 + 2^31 and the sum fits a u32.
     let (ph, po) = (p >> 15, p & 0x7FFF);
     let (rh, ro) = (r >> 15, r & 0x7FFF);
-    let m = (ph * ro).wrapping_add(po * rh);
-    let s = (ph.wrapping_mul(rh)) << 1;
-    s.wrapping_add(m.wrapping_add((po * ro) >> 15) >> 14)
+    // (Wrapping operations: for any inputs the function returns, never
+    // panics; the bounds above make them exact.)
+    let m = ph.wrapping_mul(ro).wrapping_add(po.wrapping_mul(rh));
+    let s = ph.wrapping_mul(rh) << 1;
+    s.wrapping_add(m.wrapping_add(po.wrapping_mul(ro) >> 15) >> 14)
 }
 
 #[inline(always)]

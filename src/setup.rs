@@ -717,12 +717,13 @@ impl<const N: usize> Triangle<N> {
         // M4), the sum below is a convex combination of 0 and the corners'
         // differences times 2^30, so its floor lies between the corners'
         // values and the clamp cannot act: skipped, the same value (a test
-        // compares the two). Not on ARMv6-M, where the test
-        // costs more than the clamp (measured: bilinear per pixel 636.1 ->
-        // 640.8 insns/px with it; the M4's 237.2 -> 226.3).
-        // (On ARMv6-M only for differences under 2^29, [`mix_convex`]'s
-        // range; `#[cfg]` rather than `cfg!`, with which the M4's per-pixel
-        // frames took 0.7 % more.)
+        // compares the two; M4 bilinear per pixel 237.2 -> 226.3 insns/px).
+        // On ARMv6-M only for differences under 2^29, where the sum inside
+        // takes [`mix_convex`]'s 32-bit products: with the 64-bit ones the
+        // test cost more than the clamp there (bilinear per pixel 636.1 ->
+        // 640.8), with these it pays (630.1 -> 610.9). (`#[cfg]` rather
+        // than `cfg!`, with which the M4's per-pixel frames took 0.7 %
+        // more.)
         #[cfg(fixel_mul16)]
         let convex = self.convex;
         #[cfg(not(fixel_mul16))]
