@@ -523,24 +523,55 @@ pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpo
         return 0;
     };
     let mut written = 0;
-    // On ARMv6-M (products from 16-bit halves) the planes at column 0 of
-    // the row are carried down, one add per row; elsewhere each row takes
-    // them from the triangle (two products per plane: cheaper than
+    // On ARMv6-M (products from 16-bit halves) the planes at the first
+    // pixel of the last row drawn are carried down, one add per row, and
+    // along the row to the next one's first pixel; elsewhere each row
+    // takes them from the triangle (two products per plane: cheaper than
     // carrying four 64-bit values through memory).
     let f = [tri.planes[0], tri.planes[1], tri.planes[2], tri.zplane];
-    let mut col0 = if CARRY_ROWS {
+    let mut carried = if CARRY_ROWS {
         f.map(|f| f.c.wrapping_add(mul_wrapping_short(f.b, range.0 as u16)))
     } else {
         [0; 4]
     };
+    // The carried planes' column: moved to the row's first pixel by one
+    // add where that is a pixel either way (most rows of small
+    // triangles), else one product (ARMv6-M nearest span16 222.3 -> 221.8
+    // insns/px, IntVertices 154.9 -> 154.5).
+    let mut lx = 0i32;
     walk_rows(tri, range, |py, xl, xr| {
         if xl <= xr {
-            written += draw_row::<S, N, DEPTH, I>(fb, tri, shader, interp, py, (xl, xr), &col0);
+            if CARRY_ROWS {
+                let dx = xl.wrapping_sub(lx);
+                lx = xl;
+                let m = (N > 0) as usize * 3;
+                if dx == 1 {
+                    for k in 3 - m..4 {
+                        carried[k] = carried[k].wrapping_add(f[k].a);
+                    }
+                } else if dx == -1 {
+                    for k in 3 - m..4 {
+                        carried[k] = carried[k].wrapping_sub(f[k].a);
+                    }
+                } else if dx != 0 {
+                    // (Columns within the screen, under 2^16.)
+                    let (n, neg) = (dx.unsigned_abs() as u16, dx < 0);
+                    for k in 3 - m..4 {
+                        let d = mul_wrapping_short(f[k].a, n);
+                        carried[k] = if neg {
+                            carried[k].wrapping_sub(d)
+                        } else {
+                            carried[k].wrapping_add(d)
+                        };
+                    }
+                }
+            }
+            written += draw_row::<S, N, DEPTH, I>(fb, tri, shader, interp, py, (xl, xr), &carried);
         }
         if CARRY_ROWS {
             for k in 0..4 {
                 if N > 0 || k == 3 {
-                    col0[k] = col0[k].wrapping_add(f[k].b);
+                    carried[k] = carried[k].wrapping_add(f[k].b);
                 }
             }
         }
@@ -548,12 +579,12 @@ pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpo
     written
 }
 
-/// Whether [`raster`] carries the planes at column 0 down the rows.
+/// Whether [`raster`] carries the planes from row to row.
 const CARRY_ROWS: bool = cfg!(fixel_mul16);
 
 /// Draws the covered pixels `xl..=xr` of row `py` (within the band and the
 /// screen): the planes at the row's first pixel, then [`draw_span`].
-/// `col0`: the planes at column 0 of the row when [`CARRY_ROWS`].
+/// `carried`: the planes at the row's first pixel when [`CARRY_ROWS`].
 /// Returns the number of pixels rasterized. Out of line, so that the row
 /// walk keeps its bounds in registers (on ARMv6-M, inlined: fewer
 /// registers to save, and the carried planes stay where they are).
@@ -567,7 +598,7 @@ fn draw_row<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpolation>(
     interp: I,
     py: i32,
     (xl, xr): (i32, i32),
-    col0: &[i64; 4],
+    carried: &[i64; 4],
 ) -> u32 {
     let y0 = fb.y0() as i32;
     let (a, b) = (xl as usize, xr as usize + 1);
@@ -581,12 +612,13 @@ fn draw_row<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpolation>(
     // (Rows and columns are within the screen, under MAX_SCREEN <= 2^16.)
     let (x, y) = (xl as u16, py as u16);
     let at = |f: &BaryFn, k: usize| {
-        let row = if CARRY_ROWS {
-            col0[k]
+        if CARRY_ROWS {
+            carried[k]
         } else {
-            mul_wrapping_short(f.b, y).wrapping_add(f.c)
-        };
-        row.wrapping_add(mul_wrapping_short(f.a, x))
+            mul_wrapping_short(f.b, y)
+                .wrapping_add(f.c)
+                .wrapping_add(mul_wrapping_short(f.a, x))
+        }
     };
     let start: Planes = if N > 0 {
         [0, 1, 2].map(|k| at(&tri.planes[k], k))
