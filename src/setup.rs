@@ -434,6 +434,11 @@ pub(crate) fn weights<const N: usize, V: VertexPath>(
 /// [`setup`] for vertices the vertex stage made (within the ranges it
 /// checks), whose [`bounds`] the caller has found, with their perspective
 /// weights `w` ([`weights`]).
+///
+/// Inlined into the draw loop's one call where products are native: the
+/// triangle is built where the row walk reads it (M4 nearest span16 76.1
+/// -> 75.7 insns/px); on ARMv6-M out of line (inlined, 221.8 -> 223.0).
+#[cfg_attr(not(fixel_mul16), inline(always))]
 pub(crate) fn setup_unchecked<const N: usize>(
     v: [&WinVertex<N>; 3],
     b: Bounds,
