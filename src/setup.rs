@@ -506,13 +506,12 @@ pub(crate) fn setup_unchecked<const N: usize>(
     let mut dvar = [[0i32; N]; 2];
     let (mut lo, mut hi) = (v0.var, v0.var);
     for k in 0..N {
-        let d1 = i64::from(v1.var[k]) - i64::from(v0.var[k]);
-        let d2 = i64::from(v2.var[k]) - i64::from(v0.var[k]);
         // Corners of one triangle differ by less than 2^31 (the Shader
-        // contract); beyond, the difference saturates.
-        let sat = |d: i64| d.clamp(i64::from(i32::MIN) + 1, i64::from(i32::MAX)) as i32;
-        dvar[0][k] = sat(d1);
-        dvar[1][k] = sat(d2);
+        // contract); beyond, the difference saturates to [-(2^31 - 1),
+        // 2^31 - 1] (in 32 bits: one `qsub` and a `max` on the M4).
+        let sat = |a: i32| a.saturating_sub(v0.var[k]).max(i32::MIN + 1);
+        dvar[0][k] = sat(v1.var[k]);
+        dvar[1][k] = sat(v2.var[k]);
         lo[k] = v0.var[k].min(v1.var[k]).min(v2.var[k]);
         hi[k] = v0.var[k].max(v1.var[k]).max(v2.var[k]);
     }
