@@ -602,12 +602,8 @@ fn draw_row<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpolation>(
 ) -> u32 {
     let y0 = fb.y0() as i32;
     let (a, b) = (xl as usize, xr as usize + 1);
-    let Some((pixels, depth)) = fb.span_mut((py - y0) as usize, a, b) else {
+    let Some((pixels, depth)) = fb.span_mut::<DEPTH>((py - y0) as usize, a, b) else {
         return 0;
-    };
-    let depth: &mut [u16] = match depth {
-        Some(d) if DEPTH => d,
-        _ => &mut [],
     };
     // (Rows and columns are within the screen, under MAX_SCREEN <= 2^16.)
     let (x, y) = (xl as u16, py as u16);

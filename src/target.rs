@@ -217,24 +217,37 @@ impl<'a, C: PixelColor> Framebuffer<'a, C> {
     }
 
     /// Columns `a..b` of band row `y` (0-based in the band) as pixel and
-    /// depth slices (the depth slice empty without a depth buffer), or
-    /// `None` unless `a <= b <= width` and the row is in the band. (The
-    /// products cannot overflow: the buffers' sizes were checked.)
+    /// depth slices, or `None` unless `a <= b <= width`, the row is in the
+    /// band and, with `DEPTH`, there is a depth buffer; without `DEPTH` the
+    /// depth slice is empty. (The products cannot overflow: the buffers'
+    /// sizes were checked.) The draw loop's one call, specialised by
+    /// `DEPTH` as it is (one test fewer a row: M4 nearest span16 75.5 ->
+    /// 73.9 insns/px).
     #[inline]
-    pub(crate) fn span_mut(
+    pub(crate) fn span_mut<const DEPTH: bool>(
         &mut self,
         y: usize,
         a: usize,
         b: usize,
-    ) -> Option<(&mut [C], Option<&mut [u16]>)> {
+    ) -> Option<(&mut [C], &mut [u16])> {
         if b > self.width {
             return None;
         }
         let start = y * self.stride;
         let pixels = self.pixels.get_mut(start + a..start + b)?;
-        let depth = match self.depth.as_deref_mut() {
-            Some(d) => Some(d.get_mut(y * self.width + a..y * self.width + b)?),
-            None => None,
+        let depth: &mut [u16] = if DEPTH {
+            // (Without one: on ARMv6-M an empty slice, whose range check
+            // then fails, fewer registers to juggle than the branch:
+            // nearest span16 221.7 -> 220.6 insns/px; on the M4 the branch,
+            // 74.6 -> 73.9.)
+            let d = match self.depth.as_deref_mut() {
+                Some(d) => d,
+                None if cfg!(fixel_mul16) => &mut [],
+                None => return None,
+            };
+            d.get_mut(y * self.width + a..y * self.width + b)?
+        } else {
+            &mut []
         };
         Some((pixels, depth))
     }
