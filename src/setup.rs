@@ -435,10 +435,12 @@ pub(crate) fn weights<const N: usize, V: VertexPath>(
 /// checks), whose [`bounds`] the caller has found, with their perspective
 /// weights `w` ([`weights`]).
 ///
-/// Inlined into the draw loop's one call where products are native: the
-/// triangle is built where the row walk reads it (M4 nearest span16 76.1
-/// -> 75.7 insns/px); on ARMv6-M out of line (inlined, 221.8 -> 223.0).
-#[cfg_attr(not(fixel_mul16), inline(always))]
+/// Out of line: one copy per varying count serves every shader and mode.
+/// (Inlined into the draw loop's call, the triangle built where the row
+/// walk reads it, the M4's nearest 16-px frame took 73.9 insns/px, not
+/// 74.2, for 13.7 KB more of fixel's code in the firmware, whose draw
+/// variants then each held a copy of its 2.9 KB; on ARMv6-M, 223.0
+/// against 221.8.)
 pub(crate) fn setup_unchecked<const N: usize>(
     v: [&WinVertex<N>; 3],
     b: Bounds,
