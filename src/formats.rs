@@ -313,6 +313,21 @@ pub fn mul_wrapping_short(a: i64, b: u16) -> i64 {
     }
 }
 
+/// `c + a b` (wrapping) for a small unsigned `b`: on the M4 `UMLAL` and
+/// `MLA` (the low half's product accumulated into `c`, the high half's
+/// into its top word), where a product and a 64-bit add take four.
+#[inline(always)]
+pub(crate) fn mul_add_short(c: i64, a: i64, b: u16) -> i64 {
+    if cfg!(all(fixel_mul16, not(fixel_small))) {
+        c.wrapping_add(mul_wrapping_short_pieces(a, b))
+    } else {
+        let b = u32::from(b);
+        let r = (c as u64).wrapping_add(u64::from(a as u32) * u64::from(b));
+        let hi = ((a >> 32) as u32).wrapping_mul(b);
+        r.wrapping_add(u64::from(hi) << 32) as i64
+    }
+}
+
 #[inline(always)]
 fn mul_wrapping_short_pieces(a: i64, b: u16) -> i64 {
     // a = hi 2^32 + mid 2^16 + low (mid, low unsigned 16-bit): mid b and
@@ -898,6 +913,37 @@ mod tests {
             let exact =
                 (i64::from(l[0]) * i64::from(dd[0]) + i64::from(l[1]) * i64::from(dd[1])) >> 30;
             assert_eq!(i64::from(mix_convex(l, dd)), exact, "{l:?} {dd:?}");
+        }
+    }
+
+    /// `mul_add_short` is the wrapping `c + a b` for any `a`, `c` and
+    /// 16-bit `b` (on the M4 built from one widening product of `a`'s low
+    /// half, on ARMv6-M from 16-bit pieces).
+    #[test]
+    fn mul_add_short_is_the_wrapping_sum() {
+        let mut r = crate::tests::Rng(0x6d61_6464);
+        let ends = [
+            0i64,
+            1,
+            -1,
+            i64::MAX,
+            i64::MIN,
+            1 << 32,
+            -(1 << 32),
+            u32::MAX as i64,
+        ];
+        let mut cases = std::vec::Vec::new();
+        for &a in &ends {
+            for &c in &ends {
+                for b in [0u16, 1, 2, 0x7FFF, 0x8000, u16::MAX] {
+                    cases.push((c, a, b));
+                }
+            }
+        }
+        cases.extend((0..400_000).map(|_| (r.next() as i64, r.next() as i64, r.next() as u16)));
+        for (c, a, b) in cases {
+            let want = c.wrapping_add(a.wrapping_mul(i64::from(b)));
+            assert_eq!(super::mul_add_short(c, a, b), want, "{c} + {a} * {b}");
         }
     }
 

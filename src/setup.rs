@@ -666,6 +666,19 @@ impl<const N: usize> Triangle<N> {
         self.planes.map(|f| mul_wrapping_short(f.a, n))
     }
 
+    /// The planes `p` moved `n` pixels to the right: `p` plus
+    /// [`planes_step`](Self::planes_step)`(n)`, on the M4 each plane's
+    /// product accumulated into it (`UMLAL` and `MLA`: nearest span16
+    /// 73.9 -> 73.4 insns/px). (On ARMv6-M the step and the sum apart: in
+    /// that form LLVM spilled less, 225.1 -> 220.6.)
+    #[inline(always)]
+    pub(crate) fn planes_ahead(&self, p: &Planes, n: u16) -> Planes {
+        #[cfg(fixel_mul16)]
+        return planes_add(*p, self.planes_step(n));
+        #[cfg(not(fixel_mul16))]
+        return [0, 1, 2].map(|k| crate::formats::mul_add_short(p[k], self.planes[k].a, n));
+    }
+
     /// Depth at the centre of pixel `(px, py)`, half a `u16` unit added
     /// (under 2^32 near the triangle; not below 0 just beyond it).
     #[inline(always)]

@@ -12,7 +12,8 @@
 //! band starts, so bands put together equal the full frame bit for bit.
 
 use crate::formats::{
-    DEPTH_FINE_BITS, DepthFine, SUBPIXEL_BITS, SUBPIXEL_ONE, Step, mul_iu, mul_wrapping_short,
+    DEPTH_FINE_BITS, DepthFine, SUBPIXEL_BITS, SUBPIXEL_ONE, Step, mul_add_short, mul_iu,
+    mul_wrapping_short,
 };
 use crate::mode::Interpolation;
 use crate::setup::{
@@ -611,9 +612,7 @@ fn draw_row<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpolation>(
         if CARRY_ROWS {
             carried[k]
         } else {
-            mul_wrapping_short(f.b, y)
-                .wrapping_add(f.c)
-                .wrapping_add(mul_wrapping_short(f.a, x))
+            mul_add_short(mul_add_short(f.c, f.b, y), f.a, x)
         }
     };
     let start: Planes = if N > 0 {
@@ -903,7 +902,7 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
             var: tri.resolve(start),
             z,
         };
-        let b = tri.resolve(&planes_add(*start, tri.planes_step(len_all as u16 - 1)));
+        let b = tri.resolve(&tri.planes_ahead(start, len_all as u16 - 1));
         let mut dv = [0; N];
         for k in 0..N {
             dv[k] = step(a.var[k], b[k], log2, len_all - 1);
@@ -952,7 +951,7 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
             p = planes_add(p, d);
             n = 0;
         } else {
-            p = planes_add(p, tri.planes_step(len as u16 - 1));
+            p = tri.planes_ahead(&p, len as u16 - 1);
             n = len - 1;
         }
     }
