@@ -313,19 +313,31 @@ pub fn mul_wrapping_short(a: i64, b: u16) -> i64 {
     }
 }
 
-/// `c + a b` (wrapping) for a small unsigned `b`: on the M4 `UMLAL` and
-/// `MLA` (the low half's product accumulated into `c`, the high half's
-/// into its top word), where a product and a 64-bit add take four.
+/// `c + a b` (wrapping) for a small unsigned `b`: on 32-bit cores with a
+/// widening multiply (the M4: `UMLAL` and `MLA`) the low half's product
+/// accumulated into `c` and the high half's into its top word, where a
+/// product and a 64-bit add take four; on 64-bit hosts the native
+/// multiply (the halves' form took the host's nearest 16-px frames from
+/// 46.68 M to 47.42 M instructions).
 #[inline(always)]
 pub(crate) fn mul_add_short(c: i64, a: i64, b: u16) -> i64 {
     if cfg!(all(fixel_mul16, not(fixel_small))) {
         c.wrapping_add(mul_wrapping_short_pieces(a, b))
+    } else if cfg!(target_pointer_width = "64") {
+        c.wrapping_add(a.wrapping_mul(i64::from(b)))
     } else {
-        let b = u32::from(b);
-        let r = (c as u64).wrapping_add(u64::from(a as u32) * u64::from(b));
-        let hi = ((a >> 32) as u32).wrapping_mul(b);
-        r.wrapping_add(u64::from(hi) << 32) as i64
+        mul_add_short_halves(c, a, b)
     }
+}
+
+/// [`mul_add_short`] from `a`'s halves: `c + lo b`, then `hi b` added to
+/// the top word.
+#[inline(always)]
+fn mul_add_short_halves(c: i64, a: i64, b: u16) -> i64 {
+    let b = u32::from(b);
+    let r = (c as u64).wrapping_add(u64::from(a as u32) * u64::from(b));
+    let hi = ((a >> 32) as u32).wrapping_mul(b);
+    r.wrapping_add(u64::from(hi) << 32) as i64
 }
 
 #[inline(always)]
@@ -917,8 +929,8 @@ mod tests {
     }
 
     /// `mul_add_short` is the wrapping `c + a b` for any `a`, `c` and
-    /// 16-bit `b` (on the M4 built from one widening product of `a`'s low
-    /// half, on ARMv6-M from 16-bit pieces).
+    /// 16-bit `b`, and so is its form from `a`'s halves (the M4's, tested
+    /// here directly) and, under `fixel_mul16`, from 16-bit pieces.
     #[test]
     fn mul_add_short_is_the_wrapping_sum() {
         let mut r = crate::tests::Rng(0x6d61_6464);
@@ -944,6 +956,11 @@ mod tests {
         for (c, a, b) in cases {
             let want = c.wrapping_add(a.wrapping_mul(i64::from(b)));
             assert_eq!(super::mul_add_short(c, a, b), want, "{c} + {a} * {b}");
+            assert_eq!(
+                super::mul_add_short_halves(c, a, b),
+                want,
+                "{c} + {a} * {b}"
+            );
         }
     }
 

@@ -669,13 +669,14 @@ impl<const N: usize> Triangle<N> {
     /// The planes `p` moved `n` pixels to the right: `p` plus
     /// [`planes_step`](Self::planes_step)`(n)`, on the M4 each plane's
     /// product accumulated into it (`UMLAL` and `MLA`: nearest span16
-    /// 73.9 -> 73.4 insns/px). (On ARMv6-M the step and the sum apart: in
-    /// that form LLVM spilled less, 225.1 -> 220.6.)
+    /// 73.9 -> 73.4 insns/px). (On ARMv6-M and 64-bit hosts the step and
+    /// the sum apart: in the other form LLVM spilled more on ARMv6-M,
+    /// 220.6 -> 225.1.)
     #[inline(always)]
     pub(crate) fn planes_ahead(&self, p: &Planes, n: u16) -> Planes {
-        #[cfg(fixel_mul16)]
+        #[cfg(any(fixel_mul16, target_pointer_width = "64"))]
         return planes_add(*p, self.planes_step(n));
-        #[cfg(not(fixel_mul16))]
+        #[cfg(not(any(fixel_mul16, target_pointer_width = "64")))]
         return [0, 1, 2].map(|k| crate::formats::mul_add_short(p[k], self.planes[k].a, n));
     }
 
