@@ -538,42 +538,36 @@ pub(crate) fn raster<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpo
     // The carried planes' column: moved to the row's first pixel by one
     // add where that is a pixel either way (most rows of small
     // triangles), else one product (ARMv6-M nearest span16 222.3 -> 221.8
-    // insns/px, IntVertices 154.9 -> 154.5).
+    // insns/px, IntVertices 154.9 -> 154.5; in this one loop for both
+    // signs rather than a loop per case, 220.6 -> 219.3 and 153.3 ->
+    // 152.0).
     let mut lx = 0i32;
+    // The planes carried: all four, or depth's alone without varyings.
+    let carried_planes = if N > 0 { 0..4 } else { 3..4 };
     walk_rows(tri, range, |py, xl, xr| {
         if xl <= xr {
-            if CARRY_ROWS {
-                let dx = xl.wrapping_sub(lx);
+            if CARRY_ROWS && xl != lx {
+                // (Columns within the screen, under 2^16.)
+                let (n, neg) = (xl.abs_diff(lx) as u16, xl < lx);
                 lx = xl;
-                let m = (N > 0) as usize * 3;
-                if dx == 1 {
-                    for k in 3 - m..4 {
-                        carried[k] = carried[k].wrapping_add(f[k].a);
-                    }
-                } else if dx == -1 {
-                    for k in 3 - m..4 {
-                        carried[k] = carried[k].wrapping_sub(f[k].a);
-                    }
-                } else if dx != 0 {
-                    // (Columns within the screen, under 2^16.)
-                    let (n, neg) = (dx.unsigned_abs() as u16, dx < 0);
-                    for k in 3 - m..4 {
-                        let d = mul_wrapping_short(f[k].a, n);
-                        carried[k] = if neg {
-                            carried[k].wrapping_sub(d)
-                        } else {
-                            carried[k].wrapping_add(d)
-                        };
-                    }
+                for k in carried_planes.clone() {
+                    let d = if n == 1 {
+                        f[k].a
+                    } else {
+                        mul_wrapping_short(f[k].a, n)
+                    };
+                    carried[k] = if neg {
+                        carried[k].wrapping_sub(d)
+                    } else {
+                        carried[k].wrapping_add(d)
+                    };
                 }
             }
             written += draw_row::<S, N, DEPTH, I>(fb, tri, shader, interp, py, (xl, xr), &carried);
         }
         if CARRY_ROWS {
-            for k in 0..4 {
-                if N > 0 || k == 3 {
-                    carried[k] = carried[k].wrapping_add(f[k].b);
-                }
+            for k in carried_planes.clone() {
+                carried[k] = carried[k].wrapping_add(f[k].b);
             }
         }
     });
