@@ -668,10 +668,10 @@ impl<const N: usize> Triangle<N> {
 
     /// The planes `p` moved `n` pixels to the right: `p` plus
     /// [`planes_step`](Self::planes_step)`(n)`, on the M4 each plane's
-    /// product accumulated into it (`UMLAL` and `MLA`: nearest span16
-    /// 73.9 -> 73.4 insns/px). (On ARMv6-M and 64-bit hosts the step and
-    /// the sum apart: in the other form LLVM spilled more on ARMv6-M,
-    /// 220.6 -> 225.1.)
+    /// product accumulated into it (`UMLAL` and `MLA`: with the row's
+    /// planes so built, nearest span16 74.2 -> 73.4 insns/px). (On ARMv6-M
+    /// and 64-bit hosts the step and the sum apart: in the other form LLVM
+    /// spilled more on ARMv6-M, 225.1 against 220.6.)
     #[inline(always)]
     pub(crate) fn planes_ahead(&self, p: &Planes, n: u16) -> Planes {
         #[cfg(any(fixel_mul16, target_pointer_width = "64"))]

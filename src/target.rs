@@ -221,8 +221,8 @@ impl<'a, C: PixelColor> Framebuffer<'a, C> {
     /// band and, with `DEPTH`, there is a depth buffer; without `DEPTH` the
     /// depth slice is empty. (The products cannot overflow: the buffers'
     /// sizes were checked.) The draw loop's one call, specialised by
-    /// `DEPTH` as it is (one test fewer a row: M4 nearest span16 75.5 ->
-    /// 73.9 insns/px).
+    /// `DEPTH` as it is (one test fewer a row: M4 nearest span16 75.8 ->
+    /// 74.2 insns/px).
     #[inline]
     pub(crate) fn span_mut<const DEPTH: bool>(
         &mut self,
@@ -238,8 +238,8 @@ impl<'a, C: PixelColor> Framebuffer<'a, C> {
         let depth: &mut [u16] = if DEPTH {
             // (Without one: on ARMv6-M an empty slice, whose range check
             // then fails, fewer registers to juggle than the branch:
-            // nearest span16 221.7 -> 220.6 insns/px; on the M4 the branch,
-            // 74.6 -> 73.9.)
+            // nearest span16 220.9 -> 219.3 insns/px; on the M4 the branch,
+            // where the empty slice took 73.5 against 73.4.)
             let d = match self.depth.as_deref_mut() {
                 Some(d) => d,
                 None if cfg!(fixel_mul16) => &mut [],
