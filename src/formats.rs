@@ -431,9 +431,11 @@ fn shl64_halves(x: i64, s: u32) -> i64 {
     ((u64::from(hi) << 32) | u64::from(lo)) as i64
 }
 
-/// `(x >> s) as i32` for `s < 32`, from the two 32-bit halves: four
-/// instructions on Cortex-M3 and up, where a 64-bit shift by a variable
-/// amount takes seven.
+/// `(x >> s) as i32` for `s < 32`: on 32-bit targets from the two 32-bit
+/// halves, four instructions on Cortex-M3 and up, where a 64-bit shift by
+/// a variable amount takes seven; on 64-bit hosts the one native shift
+/// (the halves took the host's nearest 16-px frames from 45.10 M to
+/// 46.68 M instructions).
 ///
 /// ```
 /// assert_eq!(fixel::formats::shr_low32_short(-1 << 40, 31), -512);
@@ -441,6 +443,15 @@ fn shl64_halves(x: i64, s: u32) -> i64 {
 /// ```
 #[inline(always)]
 pub fn shr_low32_short(x: i64, s: u32) -> i32 {
+    if cfg!(target_pointer_width = "64") {
+        (x >> (s & 31)) as i32
+    } else {
+        shr_low32_short_halves(x, s)
+    }
+}
+
+#[inline(always)]
+fn shr_low32_short_halves(x: i64, s: u32) -> i32 {
     let (lo, hi) = (x as u32, (x >> 32) as u32);
     let s = s & 31;
     ((lo >> s) | ((hi << 1) << (31 - s))) as i32
@@ -817,6 +828,7 @@ mod tests {
             }
             for s in [0, 1, 5, 17, 30, 31] {
                 assert_eq!(shr_low32_short(wide, s), (wide >> s) as i32);
+                assert_eq!(shr_low32_short_halves(wide, s), (wide >> s) as i32);
             }
             assert_eq!(clz_search(a as u32), (a as u32).leading_zeros());
             assert_eq!(clz64_halves(wide as u64), (wide as u64).leading_zeros());
