@@ -698,13 +698,17 @@ impl<const N: usize> Triangle<N> {
         // ([`shifted`]). Most knots have Q in [2^58, 2^61) (sphere_floor's
         // all: Q = D' w with D' in [2^36, 2^37) and w, the 1/h relative to
         // the corners' largest, over 1/4): Q's high word tells exactly
-        // which power of two, and the shift is then a constant.
+        // which power of two, and the shift is then a constant. (On 64-bit
+        // hosts the shift counted, with no branch: nearest 16-px frames
+        // 44.64 M -> 44.36 M instructions.)
         let at = |s: u32| {
             let den = shr_low32_short(p[2], s) as u32;
             (den, shr_low32_short(p[0], s), shr_low32_short(p[1], s))
         };
         let hi = (p[2] >> 32) as u32;
-        let (den, p1, p2) = if hi >> 28 == 1 {
+        let (den, p1, p2) = if cfg!(target_pointer_width = "64") {
+            shifted(p)
+        } else if hi >> 28 == 1 {
             at(31)
         } else if hi >> 27 == 1 {
             at(30)
