@@ -271,8 +271,11 @@ impl<C: Texel> Shader<2> for Unfiltered<'_, C> {
         // The common square sizes with their masks as constants: the texel
         // is two bit-field extracts, an `or` and a load, and the loop keeps
         // everything in registers. (ARMv6-M, with no bit-field extract,
-        // takes the variant below.)
-        if cfg!(not(fixel_mul16)) {
+        // takes the variant below, and so do 64-bit hosts, where it is an
+        // instruction less: nearest 16-px frames 44.36 M -> 43.98 M; on the
+        // M4 LLVM builds the same loop from it and the row's shifts cost
+        // more, 73.4 -> 74.1 insns/px.)
+        if cfg!(not(any(fixel_mul16, target_pointer_width = "64"))) {
             square_tables!(self.sampler, t.texels, C, |table, L| {
                 let texel = move |u: u32, v: u32| {
                     let i = ((v >> 16) & ((1 << L) - 1)) << L | ((u >> 16) & ((1 << L) - 1));
