@@ -208,6 +208,38 @@ pub(crate) fn recip_knot_quarter(x: u32) -> u32 {
 /// `y1` the first step's result, for `x` in `[2^31, 2^32)`.
 #[inline(always)]
 fn recip_knot_product(x: u32) -> u64 {
+    let (y1, xy) = recip_knot_first(x);
+    mul_uu(y1, (1u32 << 31).wrapping_sub(xy))
+}
+
+/// [`recip_knot_quarter`] on ARMv6-M: the last product's bits 31 to 62
+/// from two 32-bit products rather than a 64-bit one (four `MULS` and the
+/// carries). The last step's factor `2 - x y1` is `2^30 + f` with `f =
+/// 2^30 - x y1 / 2^32` in `[-31443, 48643]` (every `x` in `[2^31, 2^32)`,
+/// `every_reciprocal`), so `y1 (2^30 + f) / 2^31` is `y1 / 2` plus
+/// `y1 f / 2^31`, whose pieces (`y1 / 2` split at bit 15, times `f`) fit
+/// an `i32`: the same value (`every_reciprocal` compares them at every
+/// `x`).
+#[inline(always)]
+pub(crate) fn recip_knot_quarter_pieces(x: u32) -> u32 {
+    let (y1, xy) = recip_knot_first(x);
+    let f = (1u32 << 30).wrapping_sub(xy) as i32;
+    // y1 = 2 (h 2^15 + l) + b: floor(y1 f / 2^16) = h f + floor((2 l f +
+    // b f) / 2^16), and floor((2 l f + f) / 2^16) = floor((l f + floor(f /
+    // 2)) / 2^15).
+    let half = y1 >> 1;
+    let (h, l, b) = ((half >> 15) as i32, (half & 0x7FFF) as i32, (y1 & 1) as i32);
+    let s = h
+        .wrapping_mul(f)
+        .wrapping_add(l.wrapping_mul(f).wrapping_add((f >> 1) & b.wrapping_neg()) >> 15);
+    // floor((y1 2^14 + s) / 2^15).
+    half.wrapping_add(((b << 14).wrapping_add(s) >> 15) as u32)
+}
+
+/// [`recip_knot`]'s first step and the second's `x y1 / 2^32`: `(y1, x
+/// y1 >> 32)` for `x` in `[2^31, 2^32)`.
+#[inline(always)]
+fn recip_knot_first(x: u32) -> (u32, u32) {
     // y0 ~ 2^62 / x in 2.30, within the seed's 2^-8.
     // The first step on 16-bit halves: x y0 ~ 2^31, e ~ (2 - x y0) 2^15
     // (y0's top bits from a table of their own, but on ARMv6-M, where
@@ -222,8 +254,7 @@ fn recip_knot_product(x: u32) -> u64 {
     let e16 = 0u32.wrapping_sub(x16.wrapping_mul(y16)) >> 16;
     let y1 = y16.wrapping_mul(e16);
     // The second in 32 bits, as recip_norm's ([`newton`] before its shift).
-    let xy = (mul_uu(x, y1) >> 32) as u32;
-    mul_uu(y1, (1u32 << 31).wrapping_sub(xy))
+    (y1, (mul_uu(x, y1) >> 32) as u32)
 }
 
 /// `a * b`, exact: one `smull` where the core has a 32 x 32 -> 64-bit
@@ -899,6 +930,24 @@ mod tests {
             assert!(u64::from(recip_norm(x)).abs_diff(exact) <= 4, "{x:#x}");
             assert!(u64::from(recip_knot(x)).abs_diff(exact) <= 11, "{x:#x}");
             assert_eq!(recip_knot_quarter(x), recip_knot(x) >> 2, "{x:#x}");
+            assert_eq!(recip_knot_quarter_pieces(x), recip_knot(x) >> 2, "{x:#x}");
+            let f = (1u32 << 30).wrapping_sub(recip_knot_first(x).1) as i32;
+            assert!((-31_443..=48_643).contains(&f), "{x:#x}");
+        }
+    }
+
+    /// The ARMv6-M's form of the knots' reciprocal on a sample (every `x`
+    /// in `every_reciprocal`).
+    #[test]
+    fn recip_knot_quarter_pieces_is_the_quarter() {
+        let mut r = crate::tests::Rng(0x51c0_77e3);
+        for i in 0..1_000_000u32 {
+            let x = match i % 3 {
+                0 => (r.next() as u32) | 1 << 31,
+                1 => (1 << 31) + i,
+                _ => u32::MAX - i,
+            };
+            assert_eq!(recip_knot_quarter_pieces(x), recip_knot(x) >> 2, "{x:#x}");
         }
     }
 

@@ -19,7 +19,7 @@
 use crate::formats::{
     ATTR_BITS, ATTR_ONE, BARY_BITS, Bary, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS,
     PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz64, mix_short, mul_ii, mul_iu, mul_short,
-    mul_wrapping, mul_wrapping_short, recip_knot, recip_knot_quarter, sar64, shl64,
+    mul_wrapping, mul_wrapping_short, recip_knot_quarter, recip_knot_quarter_pieces, sar64, shl64,
     shr_low32_short,
 };
 #[cfg(fixel_mul16)]
@@ -623,11 +623,12 @@ pub fn shifted(p: &Planes) -> (u32, i32, i32) {
 #[inline(always)]
 pub fn knot_weights(den: u32, p1: i32, p2: i32) -> [Bary; 2] {
     // 2^61 / (4 den) = 2^59 / den, in (2^29, 2^30] (within 3 units).
-    // (The same value both ways: on ARMv6-M the shifts of the 64-bit
-    // product are longer than the mask they save, 511.1 -> 517.8 insns/px
-    // per pixel.)
+    // (The same value both ways: on ARMv6-M from two 32-bit products where
+    // the last step's 64-bit one took four and its carries, IntVertices
+    // per pixel 396.4 -> 389.2 insns/px, nearest 16-px spans 152.0 ->
+    // 150.9.)
     let r = if cfg!(fixel_mul16) {
-        (recip_knot(den << 2) >> 2) as i32
+        recip_knot_quarter_pieces(den << 2) as i32
     } else {
         recip_knot_quarter(den << 2) as i32
     };
