@@ -414,7 +414,7 @@ fn shr_low32_halves(x: i64, s: u32) -> i32 {
 
 /// `x >> s` (arithmetic) for `s < 64`: on ARMv6-M from the two 32-bit
 /// halves (a 64-bit shift by a variable amount is a library call there),
-/// unless fixel is built for size. Set-up only.
+/// unless fixel is built for size. Set-up and the per-pixel runs.
 #[inline(always)]
 pub(crate) fn sar64(x: i64, s: u32) -> i64 {
     if cfg!(all(fixel_mul16, not(fixel_small))) {

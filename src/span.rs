@@ -13,7 +13,7 @@
 
 use crate::formats::{
     DEPTH_FINE_BITS, DepthFine, SUBPIXEL_BITS, SUBPIXEL_ONE, Step, mul_add_short, mul_iu,
-    mul_wrapping_short,
+    mul_wrapping_short, sar64, shl64,
 };
 use crate::mode::Interpolation;
 use crate::setup::{
@@ -798,13 +798,16 @@ impl Run {
     fn new(p: &Planes, d: &Planes) -> Option<Run> {
         let s = knot_shift(p[2]);
         // Q >> s in [2^29, 2^30): the shift is the one Q's top bit gives.
-        if p[2] >> s >> 29 != 1 || d[2].unsigned_abs() >= 1u64 << (s + 30) {
+        // (The 64-bit shifts by a variable amount from 32-bit halves on
+        // ARMv6-M, where each was a library call: IntVertices per pixel
+        // 389.2 -> 386.0 insns/px.)
+        if sar64(p[2], s) >> 29 != 1 || d[2].unsigned_abs() >= shl64(1, s + 30) as u64 {
             return None;
         }
         let k = 32 - s; // 1..=32
         Some(Run {
-            r: p.map(|v| (v as u64) << k),
-            a: d.map(|v| (v as u64) << k),
+            r: p.map(|v| shl64(v, k) as u64),
+            a: d.map(|v| shl64(v, k) as u64),
         })
     }
 
