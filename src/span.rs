@@ -582,9 +582,12 @@ const CARRY_ROWS: bool = cfg!(fixel_mul16);
 /// `carried`: the planes at the row's first pixel when [`CARRY_ROWS`].
 /// Returns the number of pixels rasterized. Out of line, so that the row
 /// walk keeps its bounds in registers (on ARMv6-M, inlined: fewer
-/// registers to save, and the carried planes stay where they are).
-#[cfg_attr(fixel_mul16, inline(always))]
-#[cfg_attr(not(fixel_mul16), inline(never))]
+/// registers to save, and the carried planes stay where they are; on
+/// 64-bit hosts, with twice the registers, inlined too: nearest 16-px
+/// frames 43.98 M -> 43.64 M instructions, per pixel 73.76 M -> 73.32 M;
+/// with the planes carried as well, 43.60 M and 73.46 M).
+#[cfg_attr(any(fixel_mul16, target_pointer_width = "64"), inline(always))]
+#[cfg_attr(not(any(fixel_mul16, target_pointer_width = "64")), inline(never))]
 #[allow(clippy::too_many_arguments)]
 fn draw_row<S: Shader<N>, const N: usize, const DEPTH: bool, I: Interpolation>(
     fb: &mut Framebuffer<'_, S::Color>,
