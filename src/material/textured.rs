@@ -581,7 +581,9 @@ fn backward_loop<C: Texel, const DEPTH: bool>(
     dz: i32,
     texel: impl Fn(u32, u32) -> C,
 ) {
-    if !DEPTH {
+    // (On 64-bit hosts forward: no start to compute, nearest 16-px frames
+    // 43.64 M -> 43.47 M instructions.)
+    if !DEPTH || cfg!(target_pointer_width = "64") {
         return span_loop::<C, DEPTH>(pixels, depth, uv, duv, z, dz, texel);
     }
     // From the last pixel back to the first: pixel `i`'s `u`, `v` and
