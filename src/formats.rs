@@ -347,15 +347,14 @@ pub fn mul_wrapping_short(a: i64, b: u16) -> i64 {
 /// `c + a b` (wrapping) for a small unsigned `b`: on 32-bit cores with a
 /// widening multiply (the M4: `UMLAL` and `MLA`) the low half's product
 /// accumulated into `c` and the high half's into its top word, where a
-/// product and a 64-bit add take four; on 64-bit hosts the native
-/// multiply (the halves' form took the host's nearest 16-px frames from
-/// 46.68 M to 47.42 M instructions).
+/// product and a 64-bit add take four; elsewhere [`mul_wrapping_short`]
+/// added (on 64-bit hosts the halves' form took the nearest 16-px frames
+/// from 46.68 M to 47.42 M instructions; on ARMv6-M it spilled more,
+/// 220.6 -> 225.1 insns/px).
 #[inline(always)]
 pub(crate) fn mul_add_short(c: i64, a: i64, b: u16) -> i64 {
-    if cfg!(all(fixel_mul16, not(fixel_small))) {
-        c.wrapping_add(mul_wrapping_short_pieces(a, b))
-    } else if cfg!(target_pointer_width = "64") {
-        c.wrapping_add(a.wrapping_mul(i64::from(b)))
+    if cfg!(any(fixel_mul16, target_pointer_width = "64")) {
+        c.wrapping_add(mul_wrapping_short(a, b))
     } else {
         mul_add_short_halves(c, a, b)
     }

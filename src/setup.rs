@@ -18,9 +18,9 @@
 
 use crate::formats::{
     ATTR_BITS, ATTR_ONE, BARY_BITS, Bary, DEPTH_FINE_BITS, DEPTH_FRAC_BITS, DepthFine, PERSP_BITS,
-    PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz64, mix_short, mul_ii, mul_iu, mul_short,
-    mul_wrapping, mul_wrapping_short, recip_knot_quarter, recip_knot_quarter_pieces, sar64, shl64,
-    shr_low32_short,
+    PerspWeight, Recip, SUBPIXEL_BITS, SUBPIXEL_ONE, clz64, mix_short, mul_add_short, mul_ii,
+    mul_iu, mul_short, mul_wrapping, mul_wrapping_short, recip_knot_quarter,
+    recip_knot_quarter_pieces, sar64, shl64, shr_low32_short,
 };
 #[cfg(fixel_mul16)]
 use crate::formats::{mix_convex, weight_near};
@@ -668,17 +668,19 @@ impl<const N: usize> Triangle<N> {
     }
 
     /// The planes `p` moved `n` pixels to the right: `p` plus
-    /// [`planes_step`](Self::planes_step)`(n)`, on the M4 each plane's
-    /// product accumulated into it (`UMLAL` and `MLA`: with the row's
-    /// planes so built, nearest span16 74.2 -> 73.4 insns/px). (On ARMv6-M
-    /// and 64-bit hosts the step and the sum apart: in the other form LLVM
-    /// spilled more on ARMv6-M, 225.1 against 220.6.)
+    /// [`planes_step`](Self::planes_step)`(n)`, each plane's product
+    /// accumulated into it ([`mul_add_short`]: on the M4 `UMLAL` and `MLA`,
+    /// with the row's planes so built, nearest span16 74.2 -> 73.4
+    /// insns/px; on 64-bit hosts nearest 16-px frames 43.47 M -> 43.07 M
+    /// instructions). On ARMv6-M the step and the sum apart: in this form
+    /// LLVM spilled more there (218.2 -> 224.4).
     #[inline(always)]
     pub(crate) fn planes_ahead(&self, p: &Planes, n: u16) -> Planes {
-        #[cfg(any(fixel_mul16, target_pointer_width = "64"))]
-        return planes_add(*p, self.planes_step(n));
-        #[cfg(not(any(fixel_mul16, target_pointer_width = "64")))]
-        return [0, 1, 2].map(|k| crate::formats::mul_add_short(p[k], self.planes[k].a, n));
+        if cfg!(fixel_mul16) {
+            planes_add(*p, self.planes_step(n))
+        } else {
+            [0, 1, 2].map(|k| mul_add_short(p[k], self.planes[k].a, n))
+        }
     }
 
     /// Depth at the centre of pixel `(px, py)`, half a `u16` unit added

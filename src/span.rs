@@ -803,7 +803,7 @@ impl Run {
         // Q >> s in [2^29, 2^30): the shift is the one Q's top bit gives.
         // (The 64-bit shifts by a variable amount from 32-bit halves on
         // ARMv6-M, where each was a library call: IntVertices per pixel
-        // 389.2 -> 386.0 insns/px.)
+        // 389.2 -> 371.6 insns/px.)
         if sar64(p[2], s) >> 29 != 1 || d[2].unsigned_abs() >= shl64(1, s + 30) as u64 {
             return None;
         }
