@@ -125,23 +125,26 @@ impl Axis {
             Some(p) => i64::from(((min >> 32) as i32) & (!0i32 << (p & 31))) << 32,
             None => 0,
         };
-        let n = i64::from(self.n);
-        q.map(|x| {
-            let r = x.saturating_sub(k);
-            // |r| < 2^47 (every coordinate of a real mesh) times n <= 2^14
-            // cannot overflow: a product of 32-bit pieces, no saturation
-            // check (a 64 x 64-bit library call on ARMv6-M, so there only);
-            // the same value.
-            let p = if cfg!(fixel_mul16) && r.unsigned_abs() < 1 << 47 {
-                mul_wrapping(r, self.n as i32)
-            } else {
-                r.saturating_mul(n)
-            };
-            // |s| <= 2^43 and |shift| < 2^12: the difference cannot wrap.
+        // |s| <= 2^43 and |shift| < 2^12: the difference cannot wrap.
+        let fit = |p: i64| {
             let s = p >> (32 - TEXEL_FRAC_BITS);
             s.wrapping_sub(shift)
                 .clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
-        })
+        };
+        // Each in [-2^46, 2^46): its high word in [-2^14, 2^14).
+        let small = |x: &i64| ((x >> 32) as i32).wrapping_add(1 << 14) as u32 >> 15 == 0;
+        if q.iter().all(small) && self.n <= 1 << 14 {
+            // Every coordinate of a real mesh: `x - k` is in [0, 2^47)
+            // (`k` is at most 2^33 below `min`), so neither the difference
+            // nor its product with n <= 2^14 can overflow, and the wrapping
+            // forms give the saturating ones' values without their checks
+            // (on ARMv6-M a 64 x 64-bit library call): M4 nearest span16
+            // 72.1 -> 71.7 insns/px, ARMv6-M 218.0 -> 216.4.
+            let n = self.n as i32;
+            return q.map(|x| fit(mul_wrapping(x.wrapping_sub(k), n)));
+        }
+        let n = i64::from(self.n);
+        q.map(|x| fit(x.saturating_sub(k).saturating_mul(n)))
     }
 }
 
@@ -174,8 +177,57 @@ pub(crate) fn to_q32(x: f32) -> i64 {
 #[cfg(test)]
 mod tests {
     extern crate std;
-    use super::to_q32;
+    use super::{Axis, Wrap, to_q32};
     use crate::fmath::floor_fixed;
+    use crate::formats::TEXEL_FRAC_BITS;
+
+    /// `Axis::varyings` (whose common case takes wrapping products) equals
+    /// its definition in 128-bit arithmetic: `(x - k) n` (`x - k >= 0`)
+    /// saturated to the `i64` range, shifted to 20.12, `shift` subtracted,
+    /// saturated to `i32`; on coordinates about the fast case's bounds
+    /// (2^46 in 32.32, either side), huge ones and every wrap.
+    #[test]
+    fn varyings_equal_their_wide_definition() {
+        let mut r = crate::tests::Rng(0x7a51_2026);
+        let mut fast = 0;
+        for i in 0..300_000 {
+            let n = match r.next() % 4 {
+                0 => 1 + (r.next() % (1 << 14)) as u32,
+                1 => 1 << (r.next() % 15),
+                2 => 1 << 14,
+                _ => 3,
+            };
+            let wrap = [Wrap::Repeat, Wrap::Clamp, Wrap::Mirror][(r.next() % 3) as usize];
+            let axis = Axis::new(n, wrap);
+            let mut coord = || {
+                let e = r.next() % 64;
+                let x = (r.next() as i64) >> e;
+                match r.next() % 4 {
+                    0 => x,
+                    1 => (1i64 << 46) - 4 + (x & 7),
+                    2 => -(1i64 << 46) - 4 + (x & 7),
+                    _ => x >> 17,
+                }
+            };
+            let q = [coord(), coord(), coord()];
+            let shift = (r.next() % (1 << 12)) as i64;
+            let min = q[0].min(q[1]).min(q[2]);
+            let k = match wrap.period_log2() {
+                Some(p) => i64::from(((min >> 32) as i32) & (!0i32 << (p & 31))) << 32,
+                None => 0,
+            };
+            let want = q.map(|x| {
+                let p = (i128::from(x) - i128::from(k)) * i128::from(axis.n);
+                let p = p.min(i128::from(i64::MAX));
+                ((p >> (32 - TEXEL_FRAC_BITS)) - i128::from(shift))
+                    .clamp(i128::from(i32::MIN), i128::from(i32::MAX)) as i32
+            });
+            assert_eq!(axis.varyings(q, shift), want, "{i}: {q:?} n {n} {wrap:?}");
+            fast += usize::from(q.iter().all(|x| (-(1 << 46)..1 << 46).contains(x)));
+        }
+        // Both cases were compared.
+        assert!(fast > 50_000 && fast < 250_000, "{fast}");
+    }
 
     #[test]
     fn to_q32_is_floor_fixed() {
