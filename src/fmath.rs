@@ -101,6 +101,18 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
     }
 }
 
+/// [`floor_i32`] for cores with an FPU: `x` truncated by the saturating
+/// conversion (NaN gives 0), one less where that is above `x` (never past
+/// `i32::MIN`). The same value for every `f32`: an `f32` beyond 2^24 in
+/// magnitude is whole, so the truncation converts back exactly. Two
+/// conversions and a compare, where `floor(x) as i32` takes a range test
+/// and three conversions.
+#[inline(always)]
+pub(crate) fn floor_i32_fpu(x: f32) -> i32 {
+    let t = x as i32;
+    if t as f32 > x { t.saturating_sub(1) } else { t }
+}
+
 /// `x.floor() as i32`, exactly, from the bits of `x` (32-bit integer
 /// operations only): the floor for `|x| < 2^31`, saturating past it as `as`
 /// does, NaN gives 0.
@@ -243,6 +255,7 @@ mod tests {
             for b in [bits, (bits & !0x7F_FFFF) | (m & 0x7F_FFFF)] {
                 let x = f32::from_bits(b);
                 assert_eq!(floor_i32(x), floor(x) as i32, "{x:e} ({b:#010x})");
+                assert_eq!(floor_i32_fpu(x), floor(x) as i32, "{x:e} ({b:#010x})");
             }
         }
     }
