@@ -164,9 +164,11 @@ pub(crate) fn bounds_inline(
     let one = SUBPIXEL_ONE;
     let half = one / 2;
     // Pixel centres 256 p + 128 inside [min, max]: p in ceil((min-128)/256) ..= floor((max-128)/256).
+    // (Floors by the arithmetic shift: `div_euclid` by the constant took
+    // more than four instructions more each on the M4.)
     let span = |lo: i32, hi: i32, first: i32, last: i32| {
-        let a = (lo - half + one - 1).div_euclid(one).max(first);
-        let b = (hi - half).div_euclid(one).min(last);
+        let a = ((lo - half + one - 1) >> SUBPIXEL_BITS).max(first);
+        let b = ((hi - half) >> SUBPIXEL_BITS).min(last);
         (a, b)
     };
     let (y_lo, y_hi) = extent(p.map(|c| c.1));
