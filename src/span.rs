@@ -893,14 +893,32 @@ fn segments<S: Shader<N>, const N: usize, const DEPTH: bool>(
     let len_all = pixels.len();
     let seg = 1usize << log2;
     if !cfg!(fixel_small) && len_all == 1 {
-        // One pixel (a row in six here): its knot, and a step of 0, as the
-        // loop below takes them.
-        let a = Sample {
-            var: tri.resolve(start),
-            z,
-        };
-        let dd: &mut [u16] = if DEPTH { depth } else { &mut [] };
-        fill::<S, N, DEPTH>(shader, pixels, dd, a, [0; N], tri.dz_dx);
+        // One pixel (a row in six here): its knot.
+        let var = tri.resolve(start);
+        if cfg!(any(fixel_mul16, target_pointer_width = "64")) {
+            // On ARMv6-M and 64-bit hosts with a step of 0, as the loop
+            // below takes them.
+            let a = Sample { var, z };
+            let dd: &mut [u16] = if DEPTH { depth } else { &mut [] };
+            fill::<S, N, DEPTH>(shader, pixels, dd, a, [0; N], tri.dz_dx);
+            return;
+        }
+        // On the M4 shaded here, as the span loop's first pixel is, with no
+        // call of the loop: nearest span16 70.5 -> 70.2 insns/px, bilinear
+        // 140.7 -> 140.2. (On ARMv6-M, where LLVM then spilled more,
+        // 215.8 -> 216.3; on the host nearest 16-px frames 42.59 M ->
+        // 42.73 M instructions, bilinear 83.79 M -> 83.41 M.)
+        let zz = (z >> DEPTH_FINE_BITS) as u16;
+        if let Some(p) = pixels.first_mut() {
+            if !DEPTH {
+                *p = shader.shade(&var);
+            } else if let Some(d) = depth.first_mut()
+                && zz < *d
+            {
+                *d = zz;
+                *p = shader.shade(&var);
+            }
+        }
         return;
     }
     if !cfg!(fixel_small) && (2..=seg).contains(&len_all) {
