@@ -260,6 +260,18 @@ mod tests {
         }
     }
 
+    /// The FPU form of the floor equals `floor(x) as i32` for every `f32`
+    /// (in release about 10 s: `cargo test --release -p fixel --lib --
+    /// --ignored floor_i32_fpu`; CI runs it).
+    #[test]
+    #[ignore = "2^32 inputs: run in release (CI does)"]
+    fn floor_i32_fpu_for_every_f32() {
+        for b in 0..=u32::MAX {
+            let x = f32::from_bits(b);
+            assert_eq!(floor_i32_fpu(x), floor(x) as i32, "{x:e} ({b:#010x})");
+        }
+    }
+
     /// The bit-level `floor(x 2^frac)` is the f64 one, saturated, for
     /// every exponent, both signs and the fractions fixel uses and more;
     /// and the shift from halves (ARMv6-M's) is the 64-bit shift.
