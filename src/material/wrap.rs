@@ -127,9 +127,16 @@ impl Axis {
         };
         // |s| <= 2^43 and |shift| < 2^12: the difference cannot wrap.
         let fit = |p: i64| {
-            let s = p >> (32 - TEXEL_FRAC_BITS);
-            s.wrapping_sub(shift)
-                .clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32
+            let s = (p >> (32 - TEXEL_FRAC_BITS)).wrapping_sub(shift);
+            // Saturated to `i32`: the low word where it is the value.
+            let lo = s as i32;
+            if i64::from(lo) == s {
+                lo
+            } else if s < 0 {
+                i32::MIN
+            } else {
+                i32::MAX
+            }
         };
         // Each in [-2^46, 2^46): its high word in [-2^14, 2^14).
         let small = |x: &i64| ((x >> 32) as i32).wrapping_add(1 << 14) as u32 >> 15 == 0;
