@@ -266,6 +266,20 @@ impl IntTransform {
         }
         let p = p.map(|c| fixed32_of(c, self.s));
         let mut out = [0i32; 4];
+        if cfg!(fixel_mul16) {
+            // On ARMv6-M from the 16-bit halves (`MULS` 32 x 32 -> 32), the
+            // positions' split once for the four rows, and each row's
+            // partial products summed by kind before one 64-bit sum: the
+            // same value as the products below, where each product was
+            // assembled in 64 bits (IntVertices stage 1,161 -> 1,131
+            // insns a vertex, nearest span16 148.6 -> 148.3 insns/px).
+            let half = |v: i32| ((v & 0xFFFF) as u32, v >> 16);
+            let ph = p.map(half);
+            for (r, o) in out.iter_mut().enumerate() {
+                *o = dot3_high(self.m[r].map(half), ph, self.t[r]);
+            }
+            return out;
+        }
         for (r, o) in out.iter_mut().enumerate() {
             let m = &self.m[r];
             // |sum| < 3 2^60 + 2^60: its high word is under 2^30.
@@ -274,6 +288,32 @@ impl IntTransform {
         }
         out
     }
+}
+
+/// `(sum_k m_k p_k + t) >> 32` from the factors' 16-bit halves `(low,
+/// high)` (`m_k`, `p_k` under `2^30` in magnitude, `t` under `2^60`: every
+/// partial sum below is within its type): the four kinds of partial
+/// product summed apart, the low ones in 64 bits, a term's two cross ones
+/// in 32 (under 2^31) and their sums in 64, the high ones in 32. Wrapping
+/// operations: within those bounds they are exact (a test compares the
+/// sum with its 128-bit value).
+#[inline(always)]
+fn dot3_high(m: [(u32, i32); 3], p: [(u32, i32); 3], t: i64) -> i32 {
+    let (mut ll, mut mid, mut hh) = (0u64, 0i64, 0i32);
+    for ((ml, mh), (pl, ph)) in m.into_iter().zip(p) {
+        // ml pl < 2^32; |ml ph|, |mh pl| < 2^30; |mh ph| <= 2^28.
+        ll = ll.wrapping_add(u64::from(ml.wrapping_mul(pl)));
+        let cross = (ml as i32)
+            .wrapping_mul(ph)
+            .wrapping_add(mh.wrapping_mul(pl as i32));
+        mid = mid.wrapping_add(i64::from(cross));
+        hh = hh.wrapping_add(mh.wrapping_mul(ph));
+    }
+    let sum = (i64::from(hh) << 32)
+        .wrapping_add(mid << 16)
+        .wrapping_add(ll as i64)
+        .wrapping_add(t);
+    (sum >> 32) as i32
 }
 
 /// `n / h` in 32.32 through `h`'s reciprocal, for `h >= 1`: `None` when
@@ -740,6 +780,36 @@ mod tests {
             let s32 = 156 - e - (r.next() % 60) as i32;
             let exact32 = (f64::from(c) * 2f64.powi(s32)).trunc();
             assert_eq!(f64::from(fixed32_of(c, s32)), exact32, "{c:e} 2^{s32}");
+        }
+    }
+
+    /// ARMv6-M's row sum from halves is the exact `(sum m_k p_k + t) >> 32`
+    /// (in 128 bits) for factors under 2^30 and `t` under 2^60 in
+    /// magnitude, the extremes included.
+    #[test]
+    fn dot3_high_is_the_exact_sum() {
+        let mut r = crate::tests::Rng(0xd073);
+        let edge = [-(1 << 30) + 1, -(1 << 16), -1, 0, 1, 0xFFFF, (1 << 30) - 1];
+        let mut pick = |bits: u64| -> i64 {
+            let v = (r.next() as i64) >> (64 - bits);
+            match r.next() % 4 {
+                0 => edge[(r.next() % 7) as usize] << (bits - 31),
+                1 => v >> (r.next() % bits),
+                _ => v,
+            }
+        };
+        for i in 0..300_000 {
+            let m = [0; 3].map(|_| pick(31) as i32);
+            let p = [0; 3].map(|_| pick(31) as i32);
+            let t = pick(61);
+            let half = |v: i32| ((v & 0xFFFF) as u32, v >> 16);
+            let sum: i128 = (0..3).map(|k| i128::from(m[k]) * i128::from(p[k])).sum();
+            let want = ((sum + i128::from(t)) >> 32) as i32;
+            assert_eq!(
+                dot3_high(m.map(half), p.map(half), t),
+                want,
+                "{i}: {m:?} {p:?} {t}"
+            );
         }
     }
 
