@@ -266,13 +266,16 @@ impl IntTransform {
         }
         let p = p.map(|c| fixed32_of(c, self.s));
         let mut out = [0i32; 4];
-        if cfg!(fixel_mul16) {
+        if cfg!(all(fixel_mul16, not(fixel_small))) {
             // On ARMv6-M from the 16-bit halves (`MULS` 32 x 32 -> 32), the
             // positions' split once for the four rows, and each row's
             // partial products summed by kind before one 64-bit sum: the
             // same value as the products below, where each product was
             // assembled in 64 bits (IntVertices stage 1,161 -> 1,131
             // insns a vertex, nearest span16 148.6 -> 148.3 insns/px).
+            // Not when fixel is built for size: inlined, the four rows
+            // took 392 B more there (177.7 -> 176.0 insns/px), and called,
+            // 192 B more and slower (182.0).
             let half = |v: i32| ((v & 0xFFFF) as u32, v >> 16);
             let ph = p.map(half);
             for (r, o) in out.iter_mut().enumerate() {
