@@ -498,7 +498,9 @@ impl<C: Texel, F: Filter> Shader<2> for Filtered<'_, C, F> {
                     // buffers, where forward the M4 kept the pixel pointer
                     // in memory (bilinear 16-px spans 157.1 -> 154.4
                     // insns/px).
-                    return backward_loop::<C, DEPTH>(pixels, depth, uv, duv, z, dz, texel);
+                    // (Its steps opaque: bilinear span16 139.8 -> 135.0
+                    // insns/px on the M4, 351.9 -> 351.3 on ARMv6-M.)
+                    return backward_loop::<C, DEPTH, true>(pixels, depth, uv, duv, z, dz, texel);
                 }};
             }
             if cfg!(fixel_mul16) {
@@ -566,13 +568,18 @@ fn nearest_loop<C: Texel, const DEPTH: bool>(
     z: DepthFine,
     dz: i32,
 ) {
-    backward_loop::<C, DEPTH>(pixels, depth, uv, duv, z, dz, texel);
+    // (Its steps opaque on ARMv6-M only: there nearest span16 215.6 ->
+    // 215.3 insns/px, on the M4 69.8 -> 71.9.)
+    backward_loop::<C, DEPTH, { cfg!(fixel_mul16) }>(pixels, depth, uv, duv, z, dz, texel);
 }
 
 /// [`span_loop`] from the span's last pixel back to its first, with one
-/// index for both buffers.
+/// index for both buffers. With `OPAQUE`, the steps are added negated
+/// through [`core::hint::black_box`] (the same values): a hint to LLVM's
+/// register allocation, which then keeps more of the loop in registers
+/// for some loops and fewer for others (measured by each caller).
 #[inline(always)]
-fn backward_loop<C: Texel, const DEPTH: bool>(
+fn backward_loop<C: Texel, const DEPTH: bool, const OPAQUE: bool>(
     pixels: &mut [C],
     depth: &mut [u16],
     uv: (u32, u32),
@@ -595,12 +602,18 @@ fn backward_loop<C: Texel, const DEPTH: bool>(
     let n = pixels.len().min(depth.len());
     let back = |x: u32, dx: u32| x.wrapping_add(dx.wrapping_mul(n as u32));
     let (mut u, mut v, mut z) = (back(uv.0, duv.0), back(uv.1, duv.1), back(z, dz as u32));
+    let neg = [duv.0, duv.1, dz as u32].map(u32::wrapping_neg);
+    let neg = if OPAQUE {
+        core::hint::black_box(neg)
+    } else {
+        neg
+    };
     let mut i = n;
     while i > 0 {
         i -= 1;
-        u = u.wrapping_sub(duv.0);
-        v = v.wrapping_sub(duv.1);
-        z = z.wrapping_sub(dz as u32);
+        u = u.wrapping_add(neg[0]);
+        v = v.wrapping_add(neg[1]);
+        z = z.wrapping_add(neg[2]);
         // (The barrier of `span_loop`: no unrolling, no spills.)
         core::hint::black_box(());
         let zz = (z >> DEPTH_FINE_BITS) as u16;
