@@ -568,9 +568,12 @@ fn nearest_loop<C: Texel, const DEPTH: bool>(
     z: DepthFine,
     dz: i32,
 ) {
-    // (Its steps opaque on ARMv6-M only: there nearest span16 215.6 ->
-    // 215.3 insns/px, on the M4 69.8 -> 71.9.)
-    backward_loop::<C, DEPTH, { cfg!(fixel_mul16) }>(pixels, depth, uv, duv, z, dz, texel);
+    // (Its steps opaque on ARMv6-M only, and not in builds for size: there
+    // nearest span16 215.6 -> 215.3 insns/px; on the M4 69.8 -> 71.9, and
+    // in ARMv6-M's minimal image, where this loop is inlined, 177.7 ->
+    // 178.9.)
+    const OPAQUE: bool = cfg!(all(fixel_mul16, not(fixel_small)));
+    backward_loop::<C, DEPTH, OPAQUE>(pixels, depth, uv, duv, z, dz, texel);
 }
 
 /// [`span_loop`] from the span's last pixel back to its first, with one
