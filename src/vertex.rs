@@ -276,10 +276,9 @@ impl IntTransform {
             // Not when fixel is built for size: inlined, the four rows
             // took 392 B more there (177.7 -> 176.0 insns/px), and called,
             // 192 B more and slower (182.0).
-            let half = |v: i32| ((v & 0xFFFF) as u32, v >> 16);
-            let ph = p.map(half);
+            let ph = p.map(halves);
             for (r, o) in out.iter_mut().enumerate() {
-                *o = dot3_high(self.m[r].map(half), ph, self.t[r]);
+                *o = dot3_high(self.m[r].map(halves), ph, self.t[r]);
             }
             return out;
         }
@@ -293,9 +292,15 @@ impl IntTransform {
     }
 }
 
-/// `(sum_k m_k p_k + t) >> 32` from the factors' 16-bit halves `(low,
-/// high)` (`m_k`, `p_k` under `2^30` in magnitude, `t` under `2^60`: every
-/// partial sum below is within its type): the four kinds of partial
+/// `v`'s 16-bit halves `(low, high)`, as [`dot3_high`] takes its factors.
+#[inline(always)]
+fn halves(v: i32) -> (u32, i32) {
+    ((v & 0xFFFF) as u32, v >> 16)
+}
+
+/// `(sum_k m_k p_k + t) >> 32` from the factors' 16-bit [`halves`] (`m_k`,
+/// `p_k` under `2^30` in magnitude, `t` under `2^60`: every partial sum
+/// below is within its type): the four kinds of partial
 /// product summed apart, the low ones in 64 bits, a term's two cross ones
 /// in 32 (under 2^31) and their sums in 64, the high ones in 32. Wrapping
 /// operations: within those bounds they are exact (a test compares the
@@ -805,11 +810,10 @@ mod tests {
             let m = [0; 3].map(|_| pick(31) as i32);
             let p = [0; 3].map(|_| pick(31) as i32);
             let t = pick(61);
-            let half = |v: i32| ((v & 0xFFFF) as u32, v >> 16);
             let sum: i128 = (0..3).map(|k| i128::from(m[k]) * i128::from(p[k])).sum();
             let want = ((sum + i128::from(t)) >> 32) as i32;
             assert_eq!(
-                dot3_high(m.map(half), p.map(half), t),
+                dot3_high(m.map(halves), p.map(halves), t),
                 want,
                 "{i}: {m:?} {p:?} {t}"
             );

@@ -118,13 +118,7 @@ impl Axis {
     /// line: once per axis and triangle.
     #[inline(never)]
     pub(crate) fn varyings(&self, q: [i64; 3], shift: i64) -> [i32; 3] {
-        let min = q[0].min(q[1]).min(q[2]);
-        let k = match self.wrap.period_log2() {
-            // floor(min / 2^(32 + p)) 2^(32 + p): min's high word with its
-            // low p bits cleared (p is 0 or 1), its low word 0.
-            Some(p) => i64::from(((min >> 32) as i32) & (!0i32 << (p & 31))) << 32,
-            None => 0,
-        };
+        let k = self.period_base(q[0].min(q[1]).min(q[2]));
         // |s| <= 2^43 and |shift| < 2^12: the difference cannot wrap.
         let fit = |p: i64| {
             let s = (p >> (32 - TEXEL_FRAC_BITS)).wrapping_sub(shift);
@@ -154,6 +148,20 @@ impl Axis {
         }
         let n = i64::from(self.n);
         q.map(|x| fit(x.saturating_sub(k).saturating_mul(n)))
+    }
+
+    /// The multiple of the wrap's period (in table units, 32.32) that
+    /// [`varyings`](Self::varyings) takes from coordinates whose least is
+    /// `min`: `floor(min / 2^(32 + p)) 2^(32 + p)` for a period of `2^p`
+    /// tables, 0 for wraps without one.
+    #[inline(always)]
+    fn period_base(&self, min: i64) -> i64 {
+        match self.wrap.period_log2() {
+            // min's high word with its low p bits cleared (p is 0 or 1),
+            // its low word 0.
+            Some(p) => i64::from(((min >> 32) as i32) & (!0i32 << (p & 31))) << 32,
+            None => 0,
+        }
     }
 }
 
@@ -191,7 +199,8 @@ mod tests {
     use crate::formats::TEXEL_FRAC_BITS;
 
     /// `Axis::varyings` (whose common case takes wrapping products) equals
-    /// its definition in 128-bit arithmetic: `(x - k) n` (`x - k >= 0`)
+    /// its definition in 128-bit arithmetic: `(x - k) n` (`x - k >= 0`, `k`
+    /// the period's multiple, `Axis::period_base`)
     /// saturated to the `i64` range, shifted to 20.12, `shift` subtracted,
     /// saturated to `i32`; on coordinates about the fast case's bounds
     /// (2^46 in 32.32, either side), huge ones and every wrap.
@@ -220,11 +229,7 @@ mod tests {
             };
             let q = [coord(), coord(), coord()];
             let shift = (r.next() % (1 << 12)) as i64;
-            let min = q[0].min(q[1]).min(q[2]);
-            let k = match wrap.period_log2() {
-                Some(p) => i64::from(((min >> 32) as i32) & (!0i32 << (p & 31))) << 32,
-                None => 0,
-            };
+            let k = axis.period_base(q[0].min(q[1]).min(q[2]));
             let want = q.map(|x| {
                 let p = (i128::from(x) - i128::from(k)) * i128::from(axis.n);
                 let p = p.min(i128::from(i64::MAX));
